@@ -542,17 +542,15 @@ def load_layout(path: Path | None = None) -> dict[str, Any]:
 def tyres_of(layout: dict[str, Any]):
     """Front and rear :class:`~synth.plant.tyres.MagicFormulaMC` tyres of a layout: the
     MF-MC coefficients of the facts file, the layout's relaxation coefficients times its
-    ``relaxation_scale``."""
-    from synth.plant.tyres import MagicFormulaMC
+    ``relaxation_scale`` (the plant's own :func:`~synth.plant.params.layout_tyres`, so the
+    calibration and ``--params FILE`` build the same machine)."""
+    from synth.plant.params import layout_tyres
 
-    section = layout["tyres_motorcycle_magic_formula"]
-    facts = read_json(section["source"])["tyres_motorcycle_magic_formula"]
-    out = []
-    for side, key in (("front", "front_120_70_ZR17"), ("rear", "rear_180_55_ZR17")):
-        scale = float(section["relaxation_scale"][side])
-        coeffs = [scale * float(c) for c in section["relaxation"][side]]
-        out.append(MagicFormulaMC(facts[key]["coefficients"], facts[key]["nominal_load_Fz0_N"], coeffs))
-    return tuple(out)
+    tyres = layout_tyres(layout)
+    if tyres is None:
+        raise ParameterError(f"layout {layout.get('name', '?')!r} has no "
+                                "'tyres_motorcycle_magic_formula' section")
+    return tyres
 
 
 def parameters_of(layout: dict[str, Any] | None = None):
