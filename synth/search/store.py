@@ -237,6 +237,16 @@ class ResultStore:
             "AND settings_key=?", (scope.plant_version, scope.criterion, scope.settings_key))
         return {r[0] for r in rows}
 
+    def run_counts(self, run_id: int) -> dict[str, int]:
+        """Rows committed by run ``run_id``, by status (``"ok"``, ``"unstable"``,
+        ``"failed"``; absent statuses are 0): what a run stored, whatever interrupted it."""
+        counts = {"ok": 0, "unstable": 0, "failed": 0}
+        for status, n in self._conn.execute(
+                "SELECT status, COUNT(*) FROM results WHERE run_id=? GROUP BY status",
+                (run_id,)):
+            counts[status] = int(n)
+        return counts
+
     def results(self, scope: Scope, role: str | None = "search") -> list[ResultRecord]:
         """Results in ``scope`` (``role`` "search", "reference" or None for both).
 
@@ -281,12 +291,22 @@ class ResultStore:
 
 
 class _Transaction:
-    """``BEGIN IMMEDIATE`` … ``COMMIT`` (or ``ROLLBACK`` on error) on an autocommit connection."""
+    """``BEGIN IMMEDIATE`` … ``COMMIT`` (or ``ROLLBACK`` on error) on an autocommit connection.
+
+    A Ctrl-C raises ``KeyboardInterrupt`` at whatever Python line runs when the signal is
+    handled; landing just after ``BEGIN`` or just before ``COMMIT`` it leaves a transaction
+    open, and the next ``BEGIN`` would fail ("cannot start a transaction within a
+    transaction") while the run is closing.  That leftover never committed, so it is
+    rolled back here, before the next transaction starts: its row was not stored, and
+    :meth:`ResultStore.put` raised, so no caller counted it.
+    """
 
     def __init__(self, conn: sqlite3.Connection):
         self.conn = conn
 
     def __enter__(self) -> None:
+        if self.conn.in_transaction:
+            self.conn.execute("ROLLBACK")
         self.conn.execute("BEGIN IMMEDIATE")
 
     def __exit__(self, exc_type, *_: object) -> None:
