@@ -358,6 +358,10 @@ def _execute(eng, pending: Sequence[Task], config: TaskConfig, store: ResultStor
     except KeyboardInterrupt:
         summary.interrupted = True
         eng.abandon()
+        # Ctrl-C handled as a row's COMMIT returns skips _count: count what was stored
+        counts = store.run_counts(run_id)
+        summary.computed, summary.failed = sum(counts.values()), counts["failed"]
+        summary.unstable = counts["unstable"]
     finally:
         summary.elapsed_s = time.perf_counter() - started
         bar.close()
