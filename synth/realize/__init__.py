@@ -165,11 +165,27 @@ def _realize_one(method: str, num, den) -> Realisation:
 
 
 def realize(num, den, method: str = "auto", notes: bool = True,
-            catalogue_elements: int = 6) -> Realisation:
+            catalogue_elements: int = 6, reduce: float | None = None,
+            band: tuple[float, float] | None = None) -> Realisation:
     """Realise Y(s) = num/den (coefficients highest power first, N·m·s/rad) as a network.
 
     ``catalogue_elements`` bounds the catalogue search of ``auto`` (the ``catalogue``
     method itself uses 6).  ``notes`` adds a flywheel-and-gearing note per inerter.
+
+    ``reduce``: if given, a relative tolerance (e.g. 1e-6) for reducing a near-degenerate
+    target first (:func:`synth.realize.reduce.reduce_target`: near-zero and near-infinite
+    roots, near-cancelling pole–zero pairs, tiny end coefficients) within ``reduce`` over
+    ``band`` = (ω_lo, ω_hi) rad/s (default: three decades either side of the median root
+    magnitude).  If anything was reduced, the network realises the reduced target
+    (verified against it as always, ≤ 1e-8), ``target_realised`` is ``"reduced"``, and
+    ``original_error_band`` / ``original_error`` give its error against the original on the
+    band and on the original's verification frequencies; else ``target_realised`` is
+    ``"exact"``.  Whether the reduced admittance still does its job is the caller's to
+    check.
+
+    After realisation, elements of near-degenerate value are pruned
+    (:mod:`synth.realize.prune`) and same-kind elements in series or parallel merged
+    (:mod:`synth.realize.merge`), both re-verified.
 
     Raises :class:`NotPositiveRealError` naming the violated condition for non-PR input
     and when the chosen method does not cover the function.
@@ -179,6 +195,12 @@ def realize(num, den, method: str = "auto", notes: bool = True,
     if method not in METHODS:
         raise ParameterError(f"unknown method {method!r}; choose from {list(METHODS)}")
     num, den = prepare(num, den)
+    reduction = None
+    if reduce is not None:
+        from synth.realize.reduce import reduce_target
+
+        reduction = reduce_target(num, den, reduce, band)
+        num, den = reduction.num, reduction.den
     if method == "foster":
         result = _try_all(("foster1", "foster2"), num, den, "foster")
     elif method == "cauer":
@@ -187,11 +209,44 @@ def realize(num, den, method: str = "auto", notes: bool = True,
         result = _auto(num, den, catalogue_elements)
     else:
         result = _realize_one(method, num, den)
+    from synth.realize.merge import merge
     from synth.realize.prune import prune
-    result = prune(result)               # near-degenerate extractions leave removable elements
+    result = merge(prune(result))  # near-degenerate extractions leave removable elements
+    if reduction is not None:
+        result = _against_original(result, reduction)
     if notes:
         result.notes.extend(flywheel_note(n, v) for n, v in result.values.items() if n[0] == "b")
     return result
+
+
+def _against_original(result: Realisation, reduction) -> Realisation:
+    """Attach the reduction and the network's errors against the original target."""
+    from dataclasses import replace
+
+    from synth.realize.reduce import band_grid
+    from synth.realize.result import verify as check
+
+    skipped = [s.describe() for s in reduction.steps if not s.applied]
+    if not reduction.reduced:
+        note = (f"target realised exactly: nothing to reduce within {reduction.tol:g} on "
+                f"{reduction.band[0]:.4g}–{reduction.band[1]:.4g} rad/s")
+        return replace(result, notes=[*result.notes, note, *skipped])
+    orig = reduction.original
+    if result.network is None:                       # Brune with transformers: no network
+        on_band = reduction.error
+        overall = None
+    else:
+        on_band = check(result.network, result.values, *orig, omega=band_grid(reduction.band))
+        overall = check(result.network, result.values, *orig)
+    note = (f"realised a REDUCED target (tol {reduction.tol:g} on {reduction.band[0]:.4g}–"
+            f"{reduction.band[1]:.4g} rad/s): "
+            + "; ".join(s.describe() for s in reduction.applied)
+            + f". Network vs reduced target {result.verification_error:.2e}; vs the original "
+              f"on the band {on_band:.2e}"
+            + (f", over the original's verification frequencies {overall:.2e}"
+               if overall is not None else ""))
+    return replace(result, reduction=reduction, original_error_band=on_band,
+                   original_error=overall, notes=[*result.notes, note, *skipped])
 
 
 def _auto(num, den, catalogue_elements: int) -> Realisation:

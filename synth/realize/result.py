@@ -91,6 +91,19 @@ class Realisation:
     description: str = ""
     spice_text: str | None = None
     transformer_elements: int = 0  # reactive elements inside Brune transformer sections
+    #: Set when a reduced target was realised (``realize(..., reduce=TOL)`` removed
+    #: something): the reduction (:class:`synth.realize.reduce.ReducedTarget`) whose
+    #: ``original`` is the caller's target; ``target`` is then the reduced one.
+    reduction: object | None = None
+    #: The network against the ORIGINAL target: max relative error over the reduction
+    #: band, and over the original's own verification frequencies (set with ``reduction``).
+    original_error_band: float | None = None
+    original_error: float | None = None
+
+    @property
+    def target_realised(self) -> str:
+        """"exact" (the caller's target) or "reduced" (a reduced target, see ``reduction``)."""
+        return "reduced" if self.reduction is not None else "exact"
 
     @property
     def element_count(self) -> int:
@@ -134,6 +147,15 @@ class Realisation:
                              "omega_range_rad_s": [float(w) for w in
                                                    verification_frequencies(*self.target)[[0, -1]]]},
             "needs_transformer": self.needs_transformer,
+            "target_realised": self.target_realised,
+            "reduction": None if self.reduction is None else self.reduction.to_dict(),
+            "original_target": None if self.reduction is None else {
+                "num": list(map(float, self.reduction.original[0])),
+                "den": list(map(float, self.reduction.original[1]))},
+            "error_vs_original": None if self.reduction is None else {
+                "band": self.original_error_band,
+                "band_rad_s": list(self.reduction.band),
+                "verification_range": self.original_error},
             "target": {"num": list(map(float, self.target[0])), "den": list(map(float, self.target[1]))},
             "notes": list(self.notes),
             "description": self.description,
