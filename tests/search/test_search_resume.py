@@ -1,7 +1,9 @@
 """Resumability proven on real processes: SIGKILL mid-run loses nothing; Ctrl-C stops cleanly.
 
 The child is the real ``synth search`` command (CLI, runner, local pool, store) on fake
-families with the toy optimiser slowed down, so the kill lands in the middle of the run.
+families with the toy optimiser.  The kill and Ctrl-C tests hold the largest topologies
+(``search_child.held_toy_optimizer``) and signal the run once every other row is
+committed: the signal lands mid-run on a loaded machine as on a quiet one, with no sleep.
 """
 
 from __future__ import annotations
@@ -17,10 +19,11 @@ from pathlib import Path
 
 import pytest
 
+import search_child
 import search_fakes
 from search_fakes import TOY
 from synth.search.runner import SearchSpec, run_search
-from synth.search.store import ResultStore
+from synth.search.store import ResultStore, Scope
 
 # The toy optimiser is elementwise numpy: BLAS threading cannot change its results.
 pytestmark = pytest.mark.filterwarnings("ignore:the (serial|thread-based dask) engine")
@@ -29,13 +32,23 @@ HERE = Path(__file__).resolve().parent
 ARGS = ["--max-elements", "4", "--plant", "synthetic:small", "--optimizer", TOY, "--starts", "2",
         "--max-iter", "20", "--engine", "local", "--jobs", "2", "--no-progress", "--json"]
 PLANNED = len(search_fakes.NETWORKS) + 1      # SC-1…SC-4 are families of the fakes; SC-5
+HELD_TOY = "search_child:held_toy_optimizer"
+HELD_ARGS = [HELD_TOY if a == TOY else a for a in ARGS]
+HELD = sum(f.element_count >= search_child.HELD_FROM for f in search_fakes.fake_families())
+#: Generous: a loaded machine (load 10+ on 2 cores) starts a Dask cluster in minutes.
+PATIENCE_S = 300.0
+SCOPE = Scope("plant-a", "Jf", "settings-1")
 
 
-def start(store: Path, delay: float, args: list[str] = ARGS, real: bool = False
-          ) -> subprocess.Popen:
+def start(store: Path, delay: float, args: list[str] = ARGS, real: bool = False,
+          hold: Path | None = None) -> subprocess.Popen:
+    """The child search; with ``hold``, its largest topologies wait until ``hold`` exists."""
     root = str(HERE.parent.parent)          # the repository (for the topologies package)
     env = dict(os.environ, SYNTH_TOY_DELAY=str(delay), SEARCH_CHILD_REAL="1" if real else "0",
                PYTHONPATH=os.pathsep.join([str(HERE), root, os.environ.get("PYTHONPATH", "")]))
+    env.pop("SEARCH_CHILD_HOLD", None)
+    if hold is not None:
+        env["SEARCH_CHILD_HOLD"] = str(hold)
     return subprocess.Popen([sys.executable, str(HERE / "search_child.py"), *args,
                              "--store", str(store)], env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, start_new_session=True)
@@ -54,7 +67,8 @@ def count_rows(store: Path) -> int:
         return 0
 
 
-def wait_for_rows(store: Path, n: int, proc: subprocess.Popen, timeout: float = 60) -> int:
+def wait_for_rows(store: Path, n: int, proc: subprocess.Popen,
+                  timeout: float = PATIENCE_S) -> int:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         rows = count_rows(store)
@@ -74,26 +88,62 @@ def records(store: Path) -> dict:
         conn.close()
 
 
-def reference_results(tmp_path: Path, grid) -> dict:
-    spec = SearchSpec(max_elements=4, n_starts=2, max_iter=20, optimizer=TOY)
+def reference_results(tmp_path: Path, grid, optimizer: str = TOY) -> dict:
+    spec = SearchSpec(max_elements=4, n_starts=2, max_iter=20, optimizer=optimizer)
     summary = run_search(spec, grid, tmp_path / "ref.sqlite", engine="serial",
                          families=search_fakes.fake_families(), progress=False)
     with ResultStore(tmp_path / "ref.sqlite") as s:
         return {r.family_key: r for r in s.results(summary.scope, role=None)}, summary.scope
 
 
+def test_ctrl_c_handled_as_a_commit_returns_is_counted_as_stored(tmp_path, grid, families,
+                                                                 monkeypatch):
+    """SIGINT arriving during a row's COMMIT (an fsync: long on a loaded disk) is handled as
+    the COMMIT returns: the row is stored but ``put`` raises.  The summary must count what
+    the run stored, not what it got back from ``put``."""
+    real_put = ResultStore.put
+    stored_keys: list[str] = []
+
+    def put_then_interrupt(self, scope, record, run_id):
+        real_put(self, scope, record, run_id)
+        stored_keys.append(record.family_key)
+        if len(stored_keys) == 3:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(ResultStore, "put", put_then_interrupt)
+    spec = SearchSpec(max_elements=4, n_starts=2, max_iter=20, optimizer=TOY)
+    summary = run_search(spec, grid, tmp_path / "r.sqlite", engine="serial",
+                         families=families, progress=False)
+    assert summary.interrupted
+    assert summary.computed == count_rows(tmp_path / "r.sqlite") == 3
+
+
+def test_a_transaction_cut_short_by_ctrl_c_does_not_block_the_next_one(tmp_path):
+    """Ctrl-C just after BEGIN (or just before COMMIT) leaves a transaction open; closing
+    the run must still work, and the cut-short row is not stored."""
+    with ResultStore(tmp_path / "r.sqlite") as store:
+        run = store.begin_run(SCOPE, {})
+        store._conn.execute("BEGIN IMMEDIATE")           # what the interrupted put left
+        store._conn.execute("INSERT INTO meta VALUES ('half-done', 'x')")
+        store.finish_run(run, "interrupted")
+        assert store.runs()[-1]["status"] == "interrupted"
+        assert store._conn.execute("SELECT COUNT(*) FROM meta WHERE name='half-done'"
+                                   ).fetchone()[0] == 0
+        assert store.run_counts(run) == {"ok": 0, "unstable": 0, "failed": 0}
+
+
 @pytest.mark.slow
 def test_sigkill_then_restart_skips_done_work_and_loses_nothing(tmp_path, grid):
     store = tmp_path / "r.sqlite"
-    proc = start(store, delay=0.3)
-    wait_for_rows(store, 4, proc)
+    proc = start(store, 0.0, HELD_ARGS, hold=tmp_path / "never")
+    wait_for_rows(store, PLANNED - HELD, proc)            # all but the held topologies
     os.killpg(proc.pid, signal.SIGKILL)                   # parent and its workers
     proc.wait(timeout=30)
     before = records(store)
-    assert 4 <= len(before) < PLANNED, "the kill must land mid-run"
+    assert len(before) == PLANNED - HELD, "the kill must land mid-run"
 
-    proc = start(store, delay=0.0)
-    out, err = proc.communicate(timeout=120)
+    proc = start(store, 0.0, HELD_ARGS)                   # not held
+    out, err = proc.communicate(timeout=PATIENCE_S)
     assert proc.returncode == 0, err
     summary = json.loads(out)
     assert summary["already_done"] == len(before)
@@ -102,7 +152,7 @@ def test_sigkill_then_restart_skips_done_work_and_loses_nothing(tmp_path, grid):
     assert len(after) == PLANNED
     assert all(after[k] == row for k, row in before.items())   # untouched by the restart
 
-    expected, scope = reference_results(tmp_path, grid)
+    expected, scope = reference_results(tmp_path, grid, HELD_TOY)
     with ResultStore(store) as s:
         got = {r.family_key: r for r in s.results(scope, role=None)}
     assert got.keys() == expected.keys()
@@ -112,21 +162,24 @@ def test_sigkill_then_restart_skips_done_work_and_loses_nothing(tmp_path, grid):
 @pytest.mark.slow
 @pytest.mark.parametrize("engine", ["local", "dask"])
 def test_ctrl_c_stops_cleanly_with_a_summary(tmp_path, engine):
+    """Ctrl-C while held topologies run: exit status 130, no traceback, a JSON summary
+    counting exactly the committed rows, the run marked interrupted; a restart finishes."""
     pytest.importorskip("distributed") if engine == "dask" else None
     store = tmp_path / "r.sqlite"
-    args = [a if a != "local" else engine for a in ARGS]
-    proc = start(store, 0.3, args)
-    wait_for_rows(store, 3, proc)
+    args = [a if a != "local" else engine for a in HELD_ARGS]
+    proc = start(store, 0.0, args, hold=tmp_path / "never")
+    wait_for_rows(store, PLANNED - HELD, proc)            # only the held ones are left
     os.killpg(proc.pid, signal.SIGINT)                    # what a terminal's Ctrl-C sends
-    out, err = proc.communicate(timeout=60)
+    out, err = proc.communicate(timeout=PATIENCE_S)
     assert proc.returncode == 130, err
     assert "Traceback" not in err and "synth search: interrupted" in err
     summary = json.loads(out)
-    assert summary["interrupted"] and summary["computed"] == count_rows(store) < PLANNED
+    assert summary["interrupted"] and summary["computed"] == count_rows(store)
+    assert count_rows(store) == PLANNED - HELD
     with ResultStore(store) as s:
         assert s.runs()[-1]["status"] == "interrupted"
-    proc = start(store, delay=0.0)
-    out, err = proc.communicate(timeout=120)
+    proc = start(store, 0.0, HELD_ARGS)                   # not held
+    out, err = proc.communicate(timeout=PATIENCE_S)
     assert proc.returncode == 0, err
     assert count_rows(store) == PLANNED
 
