@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 from synth.cli import add_json_flag
+from synth.design.plant_source import add_plant_argument
 from synth.errors import ParameterError
 from synth.poly import parse_coefficients
 from synth.realize import ALIASES, METHODS, realize
@@ -20,6 +21,22 @@ examples:
   synth realize --num "1,1,1" --den "1,1,4" --method bott-duffin-rpfg -o rpfg.cir --draw rpfg.svg
       → 7 elements (5 reactive + 2 dampers, a bridge)
   synth realize --num "1,0,3,0" --den "1,0,1" --method foster
+  synth realize --method bott-duffin-rpfg --reduce 1e-6
+      --num "12.396537167758343,555.3621572111791,12634.687775716873,343138.2598335366"
+      --den "1,26.510028315476543,826.0471360944941,8.865283987175432e-06"
+      → the pole at -1.07e-8 rad/s moves to 0 (admittance change ≤ 1e-6 on the design band):
+        8 elements of ordinary size instead of a 3.9e10 N·m·s/rad damper and 1e17 kg·m²
+        inerters; J_f and stability of original and reduced admittance on the plant
+
+--reduce TOL removes near-degenerate features first — roots far below or above the band,
+near-cancelling pole-zero pairs, tiny leading/trailing coefficients — as long as Y changes
+by at most TOL (relative, max over --band) in total and stays positive real (restored by
+the smallest parallel damper if needed, else the step is skipped).  Each step is reported,
+the output says "target_realised": "exact" or "reduced", and gives the network's error
+against the reduced target (≤ 1e-8) and against the original (on the band and over the
+original's verification range).  When something was reduced, J_f and closed-loop
+stability of the original and the reduced admittance are evaluated on --plant
+(JSON key plant_check); --no-plant-check skips that.
 
 Coefficients are highest power first; Y(s) = num/den is torque/angular velocity
 (N·m·s/rad).  Every result is verified at 200 log-spaced frequencies (error reported).
@@ -42,14 +59,68 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("-o", "--output", help="write the SPICE subcircuit (.cir) or JSON (.json)")
     parser.add_argument("--draw", metavar="FILE", help="draw the network (.svg or .png)")
     parser.add_argument("--style", default="mechanical", choices=("mechanical", "electrical"))
+    parser.add_argument("--reduce", type=float, metavar="TOL", default=None,
+                        help="reduce a near-degenerate target first, changing Y by at most TOL "
+                             "(relative, max over --band), e.g. 1e-6; default: no reduction")
+    parser.add_argument("--band", default="design", metavar="LO,HI",
+                        help="band of interest for --reduce in rad/s: 'LO,HI', 'design' (the "
+                             "J_f design band 10^1.3..10^1.85 rad/s, the default) or 'auto' "
+                             "(three decades either side of the median root magnitude)")
+    add_plant_argument(parser)
+    parser.add_argument("--no-plant-check", action="store_true",
+                        help="with --reduce: do not evaluate J_f and stability on the plant")
     add_json_flag(parser)
     parser.set_defaults(handler=run)
 
 
+def parse_band(text: str) -> tuple[float, float] | None:
+    """``--band``: 'design' → the J_f design band, 'auto' → None (realize's default),
+    'LO,HI' → (LO, HI) rad/s.  Raises ParameterError otherwise."""
+    key = text.strip().lower()
+    if key == "design":
+        from synth.lti import DESIGN_LOG10_RANGE
+        return 10.0 ** DESIGN_LOG10_RANGE[0], 10.0 ** DESIGN_LOG10_RANGE[1]
+    if key == "auto":
+        return None
+    values = parse_coefficients(text, "--band")
+    if values.size != 2 or not (0 < values[0] < values[1]):
+        raise ParameterError(f"--band must be 'LO,HI' with 0 < LO < HI (rad/s), 'design' or "
+                             f"'auto'; got {text!r}")
+    return float(values[0]), float(values[1])
+
+
+def plant_check(result, plant: str | None) -> dict:
+    """J_f and stability on the plant of the original target, the reduced target and the
+    realised network's own response (the caller's check that the reduction is harmless)."""
+    import numpy as np
+
+    from synth.design import evaluate_admittance
+    from synth.design.plant_source import load_plant
+    from synth.realize.result import response
+
+    grid, fr = load_plant(plant)
+    cases = {"original": (*result.reduction.original, None),
+             "reduced": (result.target[0], result.target[1], None)}
+    if result.network is not None:
+        cases["network"] = (result.target[0], result.target[1],
+                            response(result.network, result.values, fr.omega))
+    out = {}
+    for label, (num, den, y) in cases.items():
+        res = evaluate_admittance(np.asarray(num), np.asarray(den), y, grid, fr, "Jf")
+        out[label] = {"Jf": float(res.J), "stable": bool(res.stable),
+                      "worst_real_part": float(res.stability.worst_real_part)}
+    out["Jf_relative_change"] = abs(out["reduced"]["Jf"] - out["original"]["Jf"]) / abs(
+        out["original"]["Jf"])
+    return out
+
+
 def run(args: argparse.Namespace) -> dict | str:
+    band = parse_band(args.band) if args.reduce is not None else None
     result = realize(parse_coefficients(args.num, "--num"), parse_coefficients(args.den, "--den"),
-                     method=args.method)
+                     method=args.method, reduce=args.reduce, band=band)
     out = result.to_dict()
+    if result.reduction is not None and not args.no_plant_check:
+        out["plant_check"] = plant_check(result, args.plant)
     out["spice"] = result.spice()
     if args.output:
         path = Path(args.output)
@@ -70,6 +141,20 @@ def run(args: argparse.Namespace) -> dict | str:
              f"(reactive {result.reactive_count})   verification error: "
              f"{result.verification_error:.2e}"]
     lines += [f"  {e['name']} = {e['value']:.6g} {e['unit']}" for e in out["elements"]]
+    if args.reduce is not None:
+        lines.append(f"target realised: {result.target_realised}")
+    if result.reduction is not None:
+        err = out["error_vs_original"]
+        lines.append(f"error vs original: {err['band']:.2e} on {err['band_rad_s'][0]:.4g}–"
+                     f"{err['band_rad_s'][1]:.4g} rad/s, {err['verification_range']:.2e} over "
+                     "the original's verification frequencies" if err["verification_range"]
+                     is not None else f"error vs original: {err['band']:.2e} on the band")
+    if "plant_check" in out:
+        pc = out["plant_check"]
+        lines.append("on the plant: " + ", ".join(
+            f"{k} J_f = {v['Jf']:.6g} ({'stable' if v['stable'] else 'UNSTABLE'})"
+            for k, v in pc.items() if isinstance(v, dict))
+            + f"; J_f relative change {pc['Jf_relative_change']:.2e}")
     lines += [f"note: {n}" for n in result.notes]
     if args.output:
         lines.append(f"wrote {args.output}")

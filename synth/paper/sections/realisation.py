@@ -1,11 +1,19 @@
 """Section "Realised networks": the optimal admittances built as spring–damper–inerter
 networks (:func:`synth.realize.realize`: method ``auto`` in full mode, the constructive
 methods otherwise), drawn and exported as SPICE and
-JSON netlists in ``networks/``."""
+JSON netlists in ``networks/``.
+
+Near-degenerate optima (a root far outside the design band, a nearly cancelling pair) are
+first reduced within :data:`REDUCE_TOL` on the design band (``realize(..., reduce=...)``);
+since realisation knows nothing of the motorcycle, this section re-evaluates J_f and
+closed-loop stability of the reduced admittance on the plant and reports both beside the
+original's."""
 
 from __future__ import annotations
 
 import json
+
+import numpy as np
 
 from synth.errors import NotPositiveRealError, SynthError
 from synth.paper.context import PaperContext, json_safe
@@ -32,16 +40,32 @@ FAST_METHODS = ("foster", "cauer", "bott-duffin", "bott-duffin-rpfg")
 GENERAL_METHODS = ("bott-duffin", "bott-duffin-rpfg")
 #: Networks with more elements than this get a netlist but no drawing (unreadable).
 MAX_DRAWN_ELEMENTS = 30
+#: Largest relative admittance change on the design band a reduction may cause: a
+#: thousand times below the 0.1 % J_f differences the comparison tables resolve.  J_f, a
+#: max of |W/(1 + Y H)|, moves by at most |Y H/(1 + Y H)| times that relatively (more only
+#: near instability); the change measured on the plant is reported beside it.
+REDUCE_TOL = 1e-6
 
 
-def realise(num, den, full: bool):
+def design_band() -> tuple[float, float]:
+    """The J_f design band (rad/s), where the reduction must not change the admittance."""
+    from synth.lti import DESIGN_LOG10_RANGE
+
+    return 10.0 ** DESIGN_LOG10_RANGE[0], 10.0 ** DESIGN_LOG10_RANGE[1]
+
+
+def realise(num, den, full: bool, reduce: float | None = REDUCE_TOL):
     """(chosen realisation, element count per general method or its error).
 
     The chosen one is ``realize(num, den, "auto")`` in full mode, else the smallest of
-    :data:`FAST_METHODS`.
+    :data:`FAST_METHODS`; each after reduction within ``reduce`` on the design band
+    (None: none).
     """
-    from synth.realize import realize
+    from functools import partial
 
+    from synth.realize import realize as plain
+
+    realize = partial(plain, reduce=reduce, band=design_band() if reduce else None)
     found, errors, counts = [], [], {}
     for method in FAST_METHODS if not full else GENERAL_METHODS:
         try:
@@ -61,6 +85,34 @@ def realise(num, den, full: bool):
     return min(found, key=lambda r: (r.element_count, r.verification_error)), counts
 
 
+def plant_effect(ctx: PaperContext, r, num, den) -> dict:
+    """J_f (and stability) on the plant of the original optimum and of the target the
+    network realises (the reduced one, or the original again when nothing was reduced)."""
+    from synth.design import evaluate_admittance
+
+    out = {}
+    for label, (n, d) in (("original", (num, den)), ("realised", r.target)):
+        res = evaluate_admittance(np.asarray(n, float), np.asarray(d, float), None,
+                                  ctx.grid, ctx.fr, "Jf")
+        out[label] = {"Jf": float(res.J), "stable": bool(res.stable)}
+    out["Jf_relative_change"] = (abs(out["realised"]["Jf"] - out["original"]["Jf"])
+                                 / abs(out["original"]["Jf"]))
+    return out
+
+
+def _error_vs_original(r, num, den) -> float | None:
+    """The network against the original optimum on the design band (largest relative
+    error); for an exact target the same check as verification, on the band."""
+    if r.reduction is not None:
+        return r.original_error_band
+    if r.network is None:
+        return None
+    from synth.realize.reduce import band_grid
+    from synth.realize.result import verify
+
+    return verify(r.network, r.values, num, den, omega=band_grid(design_band()))
+
+
 def run(ctx: PaperContext) -> str:
     from synth.draw import draw_network
     from synth.netlist import to_json_netlist
@@ -73,9 +125,12 @@ def run(ctx: PaperContext) -> str:
             r, counts = realise(num, den, ctx.settings.mode == "full")
         except SynthError as exc:
             numbers[label] = {"error": str(exc)}
-            rows.append([label, "—", f"not realised: {exc}", None, None, None, None])
+            rows.append([label, "—", f"not realised: {exc}", None, None, None, None, "—",
+                         None, None, None])
             continue
-        numbers[label] = r.to_dict() | {"general_method_element_counts": counts}
+        effect = plant_effect(ctx, r, num, den)
+        numbers[label] = r.to_dict() | {"general_method_element_counts": counts,
+                                        "plant_effect": effect}
         spice = ctx.networks_dir / f"{stem}.cir"
         spice.write_text(r.spice(stem))
         ctx.record(spice)
@@ -90,9 +145,18 @@ def run(ctx: PaperContext) -> str:
         shown = (f"`{r.network_json() if r.network else r.description}`"
                  if r.element_count <= MAX_DRAWN_ELEMENTS else f"see [{ctx.relative(spice)}]"
                  f"({ctx.relative(spice)})")
+        realised = r.target_realised + ("" if effect["realised"]["stable"] else ", UNSTABLE")
         rows.append([label, r.method, shown, r.element_count,
                      counts.get("bott-duffin"), counts.get("bott-duffin-rpfg"),
-                     r.verification_error])
+                     r.verification_error, realised, _error_vs_original(r, num, den),
+                     effect["original"]["Jf"], effect["realised"]["Jf"]])
+        if r.reduction is not None:
+            parts.append(f"{label}: reduced before realisation — "
+                         + "; ".join(s.describe() for s in r.reduction.applied)
+                         + f". J_f {fmt(effect['original']['Jf'])} (original) → "
+                           f"{fmt(effect['realised']['Jf'])} (reduced), relative change "
+                           f"{fmt(effect['Jf_relative_change'])}; closed loop "
+                           f"{'stable' if effect['realised']['stable'] else 'UNSTABLE'}.\n")
         values = (", ".join(f"{n} = {fmt(v)}" for n, v in r.values.items())
                   if r.element_count <= MAX_DRAWN_ELEMENTS else "in the netlist")
         parts.append(f"{label}: values {values} (k N·m/rad, c N·m·s/rad, b kg·m²); netlist "
@@ -104,10 +168,17 @@ def run(ctx: PaperContext) -> str:
            else "smallest of " + ", ".join(FAST_METHODS) + "; full mode adds the catalogue search")
     table = Table("realisations", f"Realised networks ({how})",
                   ["design", "method", "network", "elements", "Bott–Duffin elements",
-                   "RPFG bridge elements", "verification error"], rows,
+                   "RPFG bridge elements", "verification error", "target",
+                   "error vs original", "J_f original", "J_f realised"], rows,
                   note="Verification: the network's own admittance against the target at 200 "
                        "log-spaced frequencies (largest relative error). Bott–Duffin: the "
                        "classic transformerless construction; RPFG: with the Reza–Pantell–"
                        "Fialkow–Gerst bridge simplification (one reactive element fewer per "
-                       "step where it applies); — : the method does not apply.")
+                       "step where it applies); — : the method does not apply. Target: exact, "
+                       "or reduced before realisation (near-degenerate roots or pole–zero "
+                       f"pairs removed within {REDUCE_TOL:g} relative on the design band "
+                       f"{design_band()[0]:.4g}–{design_band()[1]:.4g} rad/s; verification "
+                       "error is then against the reduced target); error vs original: the "
+                       "network against the original optimum on that band; J_f of the "
+                       "original optimum and of the realised target on the plant (1/rad).")
     return "\n".join([ctx.table(table, "realisation")] + parts)
