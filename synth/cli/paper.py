@@ -49,7 +49,10 @@ def paper_command(args: argparse.Namespace) -> dict | str:
                          progress=not args.no_progress)
     if args.json:
         return result.to_dict()
-    lines = [f"wrote {result.output / 'report.md'} in {result.total_s:.1f} s ({mode} mode)"]
-    lines += [f"  {name}: {t:.1f} s" for name, t in result.seconds.items()]
+    lines = [f"wrote {result.output / 'report.md'} in {result.total_s:.1f} s wall, "
+             f"{result.total_cpu_s:.1f} s CPU ({mode} mode; load average "
+             f"{result.load['start']:.2f} at the start)"]
+    lines += [f"  {name}: {t:.1f} s wall, {result.cpu_seconds[name]:.1f} s CPU, load "
+              f"{result.load[name]:.2f}" for name, t in result.seconds.items()]
     lines += [f"  FAILED {name}: {err}" for name, err in result.errors.items()]
     return "\n".join(lines)

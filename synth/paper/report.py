@@ -4,13 +4,17 @@
 The output folder is emptied first, so a run regenerates it from scratch.  Sections run
 in order (later ones use earlier results: the optimised designs feed robustness, convex,
 search and realisation) under a progress bar; a section that fails is reported in its
-place with its error, and the run goes on.  Each section's run time is recorded.
+place with its error, and the run goes on.  Each section's wall time, CPU time (this
+process and its finished worker processes: the search's workers) and the machine's load
+average are recorded, so a run states how long it took and how loaded the machine was.
 """
 
 from __future__ import annotations
 
 import importlib
 import json
+import os
+import resource
 import shutil
 import sys
 import time
@@ -36,10 +40,18 @@ class PaperResult:
     seconds: dict[str, float]
     errors: dict[str, str]
     total_s: float
+    cpu_seconds: dict[str, float] | None = None
+    load: dict[str, float] | None = None
+
+    @property
+    def total_cpu_s(self) -> float | None:
+        return None if self.cpu_seconds is None else sum(self.cpu_seconds.values())
 
     def to_dict(self) -> dict:
         return {"output": str(self.output), "seconds": self.seconds, "errors": self.errors,
-                "total_s": self.total_s, "report": str(self.output / "report.md")}
+                "total_s": self.total_s, "cpu_seconds": self.cpu_seconds,
+                "total_cpu_s": self.total_cpu_s, "load": self.load,
+                "report": str(self.output / "report.md")}
 
 
 def prepare_output(out: Path) -> None:
@@ -57,23 +69,51 @@ def prepare_output(out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
 
 
+def cpu_now() -> float:
+    """CPU seconds (user + system) used so far by this process (all threads) and by its
+    terminated, waited-for children (the search's worker processes once shut down)."""
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    kids = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+def load_now() -> float:
+    """The machine's 1-minute load average (runnable processes; 2 cores = 2 busy)."""
+    return os.getloadavg()[0]
+
+
+@dataclass
+class SectionTimes:
+    """Wall seconds, CPU seconds and the 1-minute load average at the end of each section."""
+
+    wall: dict[str, float]
+    cpu: dict[str, float]
+    load: dict[str, float]
+
+
 def run_plan(ctx: PaperContext, plan: tuple[str, ...] = PLAN, progress: bool = True
-             ) -> tuple[list[tuple[str, str, str]], dict[str, float], dict[str, str]]:
-    """Run every section; returns ([(name, title, markdown)], seconds, errors)."""
-    bodies, seconds, errors = [], {}, {}
+             ) -> tuple[list[tuple[str, str, str]], SectionTimes, dict[str, str]]:
+    """Run every section; returns ([(name, title, markdown)], times, errors)."""
+    bodies, times, errors = [], SectionTimes({}, {}, {}), {}
     bar = tqdm(plan, desc="paper", unit="section", file=sys.stderr, disable=not progress)
     for name in bar:
         bar.set_postfix_str(name)
         module = importlib.import_module(f"synth.paper.sections.{name}")
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), cpu_now()
         try:
             body = module.run(ctx)
         except Exception as exc:        # reported in the section's place; the run goes on
             errors[name] = "".join(traceback.format_exception_only(type(exc), exc)).strip()
             body = f"**This section failed:** `{errors[name]}`\n"
-        seconds[name] = time.perf_counter() - t0
+        times.wall[name] = time.perf_counter() - t0
+        times.cpu[name] = cpu_now() - c0
+        times.load[name] = load_now()
         bodies.append((name, module.TITLE, body))
-    return bodies, seconds, errors
+        if progress:     # a run stopped part-way still tells how long each section took
+            bar.write(f"paper: {name} done in {times.wall[name]:.1f} s wall, "
+                      f"{times.cpu[name]:.1f} s CPU, load {times.load[name]:.2f}"
+                      + (" (FAILED)" if name in errors else ""), file=sys.stderr)
+    return bodies, times, errors
 
 
 def header(ctx: PaperContext, command: str) -> str:
@@ -89,32 +129,46 @@ def header(ctx: PaperContext, command: str) -> str:
         "them are in [results.json](results.json), tables also as CSV in `tables/`.", ""])
 
 
-def timing_table(seconds: dict[str, float], titles: dict[str, str]) -> Table:
-    rows = [[titles[n], seconds[n]] for n in seconds]
-    rows.append(["total", sum(seconds.values())])
-    return Table("timings", "Run time of each section", ["section", "time (s)"], rows)
+def timing_table(times: SectionTimes, titles: dict[str, str], load_start: float) -> Table:
+    """Wall and CPU time per section with the load average at its end, and the total."""
+    rows = [[titles[n], times.wall[n], times.cpu[n], times.load[n]] for n in times.wall]
+    rows.append(["total", sum(times.wall.values()), sum(times.cpu.values()),
+                 max(times.load.values(), default=load_start)])
+    return Table("timings", "Run time of each section",
+                 ["section", "wall time (s)", "CPU time (s)", "load average at the end"], rows,
+                 note=f"CPU time: user + system of this process and of its finished worker "
+                      f"processes; a CPU time above the wall time means parallel work. Load "
+                      f"average: the 1-minute load of the machine ({fmt(os.cpu_count())} "
+                      f"CPU(s)) when the section ended; {fmt(load_start)} when the run "
+                      f"started; the total row shows the highest. Wall times grow with load, "
+                      f"CPU times much less.")
 
 
 def write_report(ctx: PaperContext, command: str, progress: bool = True) -> PaperResult:
     """Run the plan and write everything into ``ctx.out`` (emptied first)."""
-    t0 = time.perf_counter()
+    t0, load_start = time.perf_counter(), load_now()
     prepare_output(ctx.out)
     ctx.results["plant_info"] = ctx.plant
     ctx.results["settings"] = ctx.settings.to_dict()
-    bodies, seconds, errors = run_plan(ctx, progress=progress)
+    bodies, times, errors = run_plan(ctx, progress=progress)
     titles = {n: t for n, t, _ in bodies}
-    ctx.results["timings_s"] = seconds
-    ctx.results["total_s"] = sum(seconds.values())
+    ctx.results["timings_s"] = times.wall
+    ctx.results["total_s"] = sum(times.wall.values())
+    ctx.results["cpu_s"] = times.cpu
+    ctx.results["total_cpu_s"] = sum(times.cpu.values())
+    ctx.results["load_average"] = {"start": load_start, "per_section_end": times.load,
+                                   "cpu_count": os.cpu_count()}
     ctx.results["errors"] = errors
     parts = [header(ctx, command), "## Contents", ""]
     parts += [f"{i}. [{t}](#{_anchor(t)})" for i, (_, t, _) in enumerate(bodies, 1)]
     parts.append("")
     for _, title, body in bodies:
         parts += [f"## {title}", "", body.rstrip(), ""]
-    parts += ["## Run times", "", ctx.table(timing_table(seconds, titles), "timings")]
+    parts += ["## Run times", "", ctx.table(timing_table(times, titles, load_start), "timings")]
     (ctx.out / "report.md").write_text("\n".join(parts) + "\n")
     (ctx.out / "results.json").write_text(json.dumps(json_safe(ctx.results), indent=1) + "\n")
-    return PaperResult(ctx.out, seconds, errors, time.perf_counter() - t0)
+    return PaperResult(ctx.out, times.wall, errors, time.perf_counter() - t0, times.cpu,
+                       {"start": load_start, **times.load})
 
 
 def _anchor(title: str) -> str:

@@ -197,3 +197,46 @@ def test_cli_registers_paper():
 
     args = build_parser().parse_args(["paper", "--tiny", "--plant", PLANT, "--output", "x"])
     assert args.tiny and args.plant == PLANT and args.output == "x"
+
+
+def test_run_times_state_cpu_and_load(paper):
+    """Each section has a wall time, a CPU time and the load at its end, in the report's
+    timing table and in results.json (the documented run times come from these)."""
+    out, result, results, report = paper
+    assert list(result.cpu_seconds) == list(PLAN) and set(results["cpu_s"]) == set(PLAN)
+    assert all(t >= 0 for t in result.cpu_seconds.values())
+    assert results["total_cpu_s"] == pytest.approx(sum(results["cpu_s"].values()))
+    # the sections do real work: their CPU time is a sizeable part of their wall time
+    assert results["total_cpu_s"] > 0.2 * results["total_s"]
+    assert set(results["load_average"]["per_section_end"]) == set(PLAN)
+    timings = results["tables"]["timings"]
+    assert timings["columns"][1:] == ["wall time (s)", "CPU time (s)", "load average at the end"]
+    assert timings["rows"][-1][2] == pytest.approx(results["total_cpu_s"])
+
+
+def test_convex_section_runs_no_second_sqp(paper, monkeypatch, tmp_path):
+    """The convex section takes every SQP optimum from Table 4 (the "optimised" results):
+    with SQP disabled it still writes SC-2 … SC-5 and the order curve, equal to the run's."""
+    import synth.design.sqp as sqp_module
+    from synth.paper.context import PaperContext
+    from synth.paper.sections import convex
+    from synth.paper.settings import settings_for
+
+    def no_sqp(*args, **kwargs):
+        raise AssertionError("the convex section ran SQP a second time")
+
+    monkeypatch.setattr(sqp_module, "optimize_network", no_sqp)
+    _, _, results, _ = paper
+    grid, fr = load_plant(PLANT)
+    ctx = PaperContext(grid=grid, fr=fr, plant=results["plant_info"],
+                       settings=settings_for("tiny", jobs=1), out=tmp_path,
+                       results={"optimised": results["optimised"]})
+    convex.run(ctx)
+    again, first = ctx.results["convex"], results["convex"]
+    assert "error" not in again["order_curve"]
+    assert [p["J"] for p in again["order_curve"]["points"]] == pytest.approx(
+        [p["J"] for p in first["order_curve"]["points"]], rel=1e-9)
+    for name in convex.FIXED:
+        assert "error" in again["fixed_structure"][name] or (
+            again["fixed_structure"][name]["J"] <= again["fixed_structure"][name]["sqp_J"]
+            * (1 + 1e-9))

@@ -1,9 +1,11 @@
 """Section "Convex design": SC-5 by iterative convex approximation and the order-n curve.
 
-The SQP optima of the "optimised" section are handed to the convex method as its SQP
-warm starts (``sqp=``), so the convex SC-5 is never worse than the SQP SC-5 and neither
-the SC-5 run nor the order-n curve optimises SC-5 by SQP a second time.  The order-n curve
-is a sequence of verified upper bounds on the best J_f of PR admittances of degree ≤ n
+The SQP optima of the "optimised" section (Table 4) are handed to the convex method as its
+SQP warm starts (``sqp=``), so every convex result is never worse than its SQP one and
+nothing is optimised by SQP a second time: the fixed-structure SC-2 … SC-4 runs are done
+here once, shown against SQP, and given to the order-n curve as starts (its own
+``network_optima`` would re-run their SQP), as is the convex SC-5.  The order-n curve is a
+sequence of verified upper bounds on the best J_f of PR admittances of degree ≤ n
 (:mod:`synth.design.convex.bound`).
 """
 
@@ -23,6 +25,9 @@ from synth.paper.tables import Table, fmt  # noqa: E402
 
 TITLE = "Convex design: SC-5 and the order-n curve"
 
+#: Fixed-structure networks also optimised by the convex method (starts of the order curve).
+FIXED = ("SC-2", "SC-3", "SC-4")
+
 
 def sqp_result(ctx: PaperContext, name: str) -> dict | None:
     """The "optimised" section's J_f optimum of ``name`` in the form the convex method takes
@@ -39,9 +44,34 @@ def sqp_result(ctx: PaperContext, name: str) -> dict | None:
             "elapsed_s": rows[0].get("elapsed_s") if rows else None}
 
 
+def fixed_structure(ctx: PaperContext, numbers: dict) -> str:
+    """SC-2 … SC-4 by the convex method from their Table 4 optima (the convex method's own
+    default starts besides); stores the designs as "<name> convex"; returns the table."""
+    rows = []
+    for name in FIXED:
+        sqp = sqp_result(ctx, name)
+        try:
+            res = optimize_convex(name, ctx.grid, ctx.fr, "Jf", sqp=sqp, seed=ctx.settings.seed)
+        except SynthError as exc:
+            numbers[name] = {"error": str(exc)}
+            rows.append([name, None, sqp["J"] if sqp else None, None, None])
+            continue
+        numbers[name] = {"J": res.J, "worst": res.worst, "params": res.params,
+                         "time_s": res.time_s, "sqp_J": sqp["J"] if sqp else None}
+        ctx.designs[f"{name} convex"] = (res.numerator, res.denominator)
+        gain = None if not sqp else 100 * (sqp["J"] - res.J) / sqp["J"]
+        rows.append([name, res.J, sqp["J"] if sqp else None, gain, res.time_s])
+    return ctx.table(Table(
+        "fixed_convex", "SC-2 … SC-4 by the convex method against SQP (Table 4)",
+        ["network", "J_f convex", "J_f SQP", "convex gain (%)", "convex time (s)"], rows,
+        note="The convex run starts from the SQP optimum (when it stabilises) and from its own "
+             "generated starts, so it is never worse; a gain shows an SQP optimum that is "
+             "local. These designs start the order-n curve at n = 2."), "convex")
+
+
 def run(ctx: PaperContext) -> str:
     numbers: dict = {}
-    parts = []
+    parts = [fixed_structure(ctx, numbers.setdefault("fixed_structure", {}))]
     sqp_sc5 = sqp_result(ctx, "SC-5")
     try:
         res = optimize_convex("SC-5", ctx.grid, ctx.fr, "Jf", sqp=sqp_sc5,
@@ -62,9 +92,11 @@ def run(ctx: PaperContext) -> str:
         numbers["sc5"] = {"error": str(exc)}
         parts.append(f"The convex method found no admissible SC-5 design: {exc}\n")
     try:
+        starts = [ctx.designs[k] for k in [f"{n} convex" for n in FIXED] + ["SC-5 convex"]
+                  if k in ctx.designs]
         curve = order_bound(ctx.grid, ctx.fr, orders=ctx.settings.orders, sqp=sqp_sc5,
-                            restarts=ctx.settings.convex_restarts,
-                            starts=[ctx.designs["SC-5 convex"]] if "SC-5 convex" in ctx.designs else ())
+                            restarts=ctx.settings.convex_restarts, starts=starts,
+                            network_optima=(), seed=ctx.settings.seed)
         points = [{"order": p["order"], "J": p["J"], "worst": p["worst"],
                    "numerator": p["numerator"], "denominator": p["denominator"]}
                   for p in curve.points]
