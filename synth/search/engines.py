@@ -1,8 +1,11 @@
 """Where tasks run: in this process, in a local process pool, or on Dask distributed.
 
 Every engine maps :func:`synth.search.tasks.run_task` over tasks and yields result
-records as they complete.  Tasks are submitted smallest first and run first-in,
-first-out.  Workers open the plant by path once per process
+records as they complete.  Tasks are submitted in :func:`balanced_order` — smallest
+element count first, as the runner plans them, and within one element count the
+longest expected first — and handed out one at a time from a queue (first-in,
+first-out) as workers become free, so the run ends on short tasks instead of one worker
+finishing a long one while the other idles.  Workers open the plant by path once per process
 (:func:`synth.search.plant_cache.cached_plant`); nothing but the small task and config
 objects crosses process boundaries.
 
@@ -81,6 +84,23 @@ class Engine(ABC):
             self.close()
 
 
+def expected_cost(task: Task) -> int:
+    """A rank of a task's expected optimisation time among tasks of its element count
+    (larger: longer).  The McMillan degree: the closed loop has that many more states,
+    and on the shipped plant the mean CPU time per family rises with it at 3, 4 and 5
+    elements (measured in bench_search's sample; individual families scatter widely)."""
+    return task.mcmillan_degree or 0
+
+
+def balanced_order(tasks: Sequence[Task]) -> list[Task]:
+    """``tasks`` by element count (smallest first, the runner's order; targets without a
+    network, such as SC-5 and the order-n curve, count as 0 and so start at once), and
+    within one count longest expected first (:func:`expected_cost`); ties keep the
+    given order.  Results never depend on the order, only the run's tail does."""
+    position = {id(t): i for i, t in enumerate(tasks)}
+    return sorted(tasks, key=lambda t: (t.order[0], -expected_cost(t), position[id(t)]))
+
+
 def blas_pinned() -> bool:
     """Whether this process was asked for single-threaded BLAS/OpenMP (environment)."""
     return all(os.environ.get(k) == "1" for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"))
@@ -109,7 +129,7 @@ class SerialEngine(Engine):
         _warn_unless_pinned("serial")
 
     def map_unordered(self, tasks: Sequence[Task], config: TaskConfig) -> Iterator[ResultRecord]:
-        for task in tasks:
+        for task in balanced_order(tasks):
             yield run_task(task, config)
 
 
@@ -148,7 +168,8 @@ class LocalEngine(Engine):
 
     def map_unordered(self, tasks: Sequence[Task], config: TaskConfig) -> Iterator[ResultRecord]:
         pool = self._start(config.plant_path)
-        futures = [pool.submit(run_task, task, config) for task in tasks]
+        # The executor feeds workers from its queue one task at a time (chunks of 1)
+        futures = [pool.submit(run_task, task, config) for task in balanced_order(tasks)]
         try:
             for future in cf.as_completed(futures):
                 try:
@@ -259,6 +280,7 @@ class DaskEngine(Engine):
         from distributed import as_completed
 
         self._client.run(_warm_dask_worker, config.plant_path)
+        tasks = balanced_order(tasks)
         n = len(tasks)
         batch = uuid.uuid4().hex[:12]
         self._futures = [
