@@ -35,6 +35,10 @@ from synth.realize.result import VERIFY_RTOL, Realisation, response, verificatio
 
 #: Merged and unmerged networks must agree to this relative error (rounding of the sums).
 MERGE_RTOL = 1e-10
+#: Up to this many elements a graph is compared by its own spanning-tree algebra (accurate
+#: to rounding); larger ones by nodal analysis, which loses ~1e-9 when b·s and k/s differ
+#: by 1e7 (measured: tests/realize/test_merge.py), so they are held to the 1e-8 acceptance.
+EXACT_GRAPH_ELEMENTS = 16
 
 
 def combine(values: list[float], in_series: bool) -> float:
@@ -174,13 +178,16 @@ def merge(result: Realisation) -> Realisation:
     if not log:
         return result
     omega = verification_frequencies(*result.target)
-    before = response(net, result.values, omega)
-    after = response(merged, values, omega)
+    exact = isinstance(net, SeriesParallelNetwork) or net.element_count <= EXACT_GRAPH_ELEMENTS
+    evaluate = (lambda n, v: n.frequency_response(v, omega)) if exact else (
+        lambda n, v: response(n, v, omega))
+    before, after = evaluate(net, result.values), evaluate(merged, values)
     change = float(np.max(np.abs(after - before) / np.abs(before)))
+    limit = MERGE_RTOL if exact else VERIFY_RTOL
     error = verify(merged, values, *result.target)
-    if change > MERGE_RTOL or not error <= VERIFY_RTOL:
+    if change > limit or not error <= VERIFY_RTOL:
         note = (f"same-kind elements not merged: the merged network differs from the "
-                f"unmerged one by {change:.2e} (> {MERGE_RTOL:g}) or from the target by "
+                f"unmerged one by {change:.2e} (limit {limit:g}) or from the target by "
                 f"{error:.2e}")
         return replace(result, notes=[*result.notes, note])
     note = (f"merged {len(log)} group(s) of same-kind elements: " + "; ".join(log)

@@ -99,3 +99,52 @@ def test_merging_keeps_the_admittance_and_never_adds_elements(shape, logs):
     # a fixed point: nothing left to merge
     assert merge_tree(merged_root, vals)[2] == []
     assert all(math.isfinite(v) and v > 0 for v in vals.values())
+
+
+@st.composite
+def _bridges(draw):
+    """Random non-degenerate two-terminal multigraphs on up to 5 nodes (terminals 0, 1)."""
+    import networkx as nx
+
+    nodes = draw(st.integers(3, 5))
+    count = draw(st.integers(3, 9))
+    g = nx.MultiGraph()
+    g.add_nodes_from(range(nodes))
+    for i in range(count):
+        a, b = draw(st.sampled_from([(a, b) for a in range(nodes) for b in range(a + 1, nodes)]))
+        kind = draw(st.sampled_from("kcb"))
+        g.add_edge(a, b, key=f"{kind}{i}", element=Element(KINDS[kind], f"{kind}{i}"),
+                   order=i, ends=(a, b))
+    g.remove_nodes_from([n for n in list(g.nodes) if g.degree(n) == 0 and n > 1])
+    net = GraphNetwork(g, (0, 1))
+    if not nx.has_path(g, 0, 1) or net.degeneracies():
+        from hypothesis import assume
+        assume(False)
+    return net
+
+
+@settings(max_examples=100, deadline=None)
+@given(_bridges(), st.lists(st.floats(-2.0, 2.0), min_size=9, max_size=9))
+def test_merging_a_graph_keeps_the_admittance_and_never_adds_elements(net, logs):
+    values = {n: 10.0 ** logs[i] for i, n in enumerate(net.element_names)}
+    merged, vals, _ = merge_graph(net, values)
+    assert merged.element_count <= net.element_count
+    # The networks' own algebra (spanning-tree sums of positive products; a tree's
+    # series/parallel rules): nodal analysis loses ~1e-9 when b s and k/s differ by 1e7.
+    before = net.frequency_response(values, OMEGA)
+    after = merged.frequency_response(vals, OMEGA)
+    assert np.max(np.abs(after - before) / np.abs(before)) <= 1e-10
+
+
+def test_merge_of_a_realisation_is_verified_and_noted():
+    from synth.realize.merge import merge
+    from synth.realize.result import Realisation, verify
+
+    net = parse("s(p(b1,b2),p(k1,c1),s(c2,c3))")
+    values = {"b1": 0.25, "b2": 0.75, "k1": 100.0, "c1": 3.0, "c2": 4.0, "c3": 4.0}
+    num, den = net.admittance(values)
+    r = Realisation(net, values, "test", verify(net, values, num, den), (num, den))
+    m = merge(r)
+    assert str(m.network) == "s(b1,p(k1,c1),c2)" and m.values["b1"] == 1.0
+    assert m.values["c2"] == 2.0 and m.verification_error <= 1e-8
+    assert any("6 → 4 elements" in n for n in m.notes)

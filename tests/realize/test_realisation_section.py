@@ -58,4 +58,4 @@ def test_an_exact_target_says_so(section):
 def test_table_has_the_reduction_columns(section):
     ctx, _ = section
     table = (ctx.tables_dir / "realisations.csv").read_text().splitlines()
-    assert table[0].endswith("target,error vs original,J_f original,J_f realised")
+    assert table[0].endswith("target,error vs original,J_f original,J_f realised,J_f change")

@@ -126,7 +126,7 @@ def run(ctx: PaperContext) -> str:
         except SynthError as exc:
             numbers[label] = {"error": str(exc)}
             rows.append([label, "—", f"not realised: {exc}", None, None, None, None, "—",
-                         None, None, None])
+                         None, None, None, None])
             continue
         effect = plant_effect(ctx, r, num, den)
         numbers[label] = r.to_dict() | {"general_method_element_counts": counts,
@@ -149,7 +149,8 @@ def run(ctx: PaperContext) -> str:
         rows.append([label, r.method, shown, r.element_count,
                      counts.get("bott-duffin"), counts.get("bott-duffin-rpfg"),
                      r.verification_error, realised, _error_vs_original(r, num, den),
-                     effect["original"]["Jf"], effect["realised"]["Jf"]])
+                     effect["original"]["Jf"], effect["realised"]["Jf"],
+                     effect["Jf_relative_change"]])
         if r.reduction is not None:
             parts.append(f"{label}: reduced before realisation — "
                          + "; ".join(s.describe() for s in r.reduction.applied)
@@ -169,7 +170,7 @@ def run(ctx: PaperContext) -> str:
     table = Table("realisations", f"Realised networks ({how})",
                   ["design", "method", "network", "elements", "Bott–Duffin elements",
                    "RPFG bridge elements", "verification error", "target",
-                   "error vs original", "J_f original", "J_f realised"], rows,
+                   "error vs original", "J_f original", "J_f realised", "J_f change"], rows,
                   note="Verification: the network's own admittance against the target at 200 "
                        "log-spaced frequencies (largest relative error). Bott–Duffin: the "
                        "classic transformerless construction; RPFG: with the Reza–Pantell–"
@@ -180,5 +181,6 @@ def run(ctx: PaperContext) -> str:
                        f"{design_band()[0]:.4g}–{design_band()[1]:.4g} rad/s; verification "
                        "error is then against the reduced target); error vs original: the "
                        "network against the original optimum on that band; J_f of the "
-                       "original optimum and of the realised target on the plant (1/rad).")
+                       "original optimum and of the realised target on the plant, and its "
+                       "relative change.")
     return "\n".join([ctx.table(table, "realisation")] + parts)
