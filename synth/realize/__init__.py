@@ -2,10 +2,19 @@
 
 Public surface::
 
-    realize(num, den, method="auto") -> Realisation
+    realize(num, den, method="auto", reduce=None, band=None) -> Realisation
     METHODS                       # the method names accepted
     Realisation                   # network, values, method, element_count, verification_error,
-                                  # needs_transformer, notes, spice(), to_dict()
+                                  # needs_transformer, notes, spice(), to_dict(),
+                                  # target_realised ("exact"/"reduced"), reduction,
+                                  # original_error_band, original_error
+    reduce.reduce_target(num, den, tol, band) -> ReducedTarget   # see synth.realize.reduce
+    merge.merge(result) -> Realisation                           # see synth.realize.merge
+
+Pipeline of :func:`realize`: validate (non-PR refused) → optionally reduce a
+near-degenerate target within a stated tolerance on a stated band → realise → prune
+elements of near-degenerate value → merge same-kind elements in series/parallel; every
+stage is verified against the target it realises.
 
 Methods: ``foster`` (best of Foster I/II; also ``foster1``, ``foster2``), ``cauer``
 (``cauer1``, ``cauer2``) for lossless, spring–damper and inerter–damper functions;
