@@ -32,8 +32,8 @@ Example::
 
     >>> from synth.networks import parse
     >>> text = to_spice(parse("s(k,c,b)"), {"k": 100.0, "c": 5.0, "b": 0.1})
-    >>> from_spice(text)[1]
-    {'k': 100.0, 'c': 5.0, 'b': 0.1}
+    >>> from_spice(text)[1] == {"k": 100.0, "c": 5.0, "b": 0.1}
+    True
 """
 
 from __future__ import annotations

@@ -13,6 +13,7 @@ inerter–damper networks, the mechanical analogues of RL and RC circuits).
 
 Example (the lossless Y = s + (3/2)/s + (1/2)s/(s² + 2), through the public API)::
 
+    >>> from synth.realize import realize
     >>> r = realize([1, 0, 4, 0, 3], [1, 0, 2, 0], method="foster1")
     >>> str(r.network), sorted(round(v, 12) for v in r.values.values())
     ('p(b1,k1,s(k2,b2))', [0.25, 0.5, 1.0, 1.5])
