@@ -328,11 +328,12 @@ def _deflate(p: np.ndarray, group: np.ndarray) -> np.ndarray:
 
 def _deflate_large(p: np.ndarray, group: np.ndarray) -> np.ndarray:
     """p with each factor (s − r) of ``group`` replaced by (−r): divide the reversed
-    polynomial (roots 1/r, small) by the monic factor of 1/r and reverse back."""
-    rev = np.trim_zeros(np.asarray(p, float), "f")[::-1]
-    rev = np.trim_zeros(rev, "f")                 # a root at 0 of p is one at ∞ of rev
-    shift = np.trim_zeros(np.asarray(p, float), "f").size - np.trim_zeros(
-        np.asarray(p, float), "b").size          # trailing zeros of p: powers of s kept
-    quotient, _ = np.polydiv(rev, _factor(1.0 / group))
+    polynomial (roots 1/r, small) by the monic factor of 1/r and reverse back.  Roots of
+    p at s = 0 (trailing zeros, which reversal would turn into roots at infinity) are
+    set aside and restored."""
+    p = np.trim_zeros(np.asarray(p, float), "f")
+    core = np.trim_zeros(p, "b")
+    shift = p.size - core.size                  # powers of s factored out of p
+    quotient, _ = np.polydiv(core[::-1], _factor(1.0 / group))
     out = quotient[::-1]
     return np.concatenate([out, np.zeros(shift)]) if shift else out

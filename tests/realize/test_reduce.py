@@ -94,3 +94,25 @@ def test_bad_tolerance_is_refused(tol):
 def test_bad_band_is_refused(band):
     with pytest.raises(ParameterError, match="band"):
         reduce_target(NUM, DEN, 1e-6, band)
+
+
+def test_deflation_of_far_roots_keeps_the_rest_exactly():
+    from synth.realize.reduce import _deflate_large
+
+    # s (s + 1e10) → 1e10 s: the root at 0 survives the reversal
+    assert np.allclose(_deflate_large(np.array([1.0, 1e10, 0.0]), np.array([-1e10])),
+                       [1e10, 0.0], rtol=1e-14)
+    pair = np.array([-3e9 + 4e9j, -3e9 - 4e9j])          # |r|² = 2.5e19
+    p = np.polymul(np.real(np.poly(pair)), [1.0, 2.0])
+    assert np.allclose(_deflate_large(p, pair), [2.5e19, 5e19], rtol=1e-12)
+
+
+def test_tiny_trailing_coefficient_is_a_candidate_with_its_closeness():
+    from synth.realize.reduce import _candidates, band_grid
+
+    found = {c[0]: c for c in _candidates(np.array(NUM), np.array(DEN), DESIGN_BAND)
+             if c[2] == "denominator"}
+    sj = 1j * band_grid(DESIGN_BAND)
+    expected = np.max(DEN[-1] / np.abs(np.polyval(DEN, sj)))
+    assert found["trailing"][1] == pytest.approx(expected, rel=1e-12)
+    assert found["trailing"][4][-1] == 0.0 or found["trailing"][5][-1] == 0.0
