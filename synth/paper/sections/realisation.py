@@ -100,6 +100,11 @@ def plant_effect(ctx: PaperContext, r, num, den) -> dict:
     return out
 
 
+def _settings() -> dict:
+    """The reduction's tolerance and band, stored with every row (the table note cites them)."""
+    return {"tol": REDUCE_TOL, "band_rad_s": list(design_band())}
+
+
 def _error_vs_original(r, num, den) -> float | None:
     """The network against the original optimum on the design band (largest relative
     error); for an exact target the same check as verification, on the band."""
@@ -124,13 +129,14 @@ def run(ctx: PaperContext) -> str:
         try:
             r, counts = realise(num, den, ctx.settings.mode == "full")
         except SynthError as exc:
-            numbers[label] = {"error": str(exc)}
+            numbers[label] = {"error": str(exc), "reduction_settings": _settings()}
             rows.append([label, "—", f"not realised: {exc}", None, None, None, None, "—",
                          None, None, None, None])
             continue
         effect = plant_effect(ctx, r, num, den)
         numbers[label] = r.to_dict() | {"general_method_element_counts": counts,
-                                        "plant_effect": effect}
+                                        "plant_effect": effect,
+                                        "reduction_settings": _settings()}
         spice = ctx.networks_dir / f"{stem}.cir"
         spice.write_text(r.spice(stem))
         ctx.record(spice)
