@@ -28,7 +28,7 @@ from matplotlib.figure import Figure
 
 from synth.design.closed_loop import closed_loop_eigenvalues
 from synth.design.criteria import tan_phi
-from synth.design.robustness import dense_frequencies
+from synth.design.robustness import WEAVE_BAND, WOBBLE_BAND, dense_frequencies
 from synth.errors import ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid
 
@@ -87,11 +87,17 @@ def root_loci(grid: ModelGrid, designs: Designs, roll_deg: float):
         ev = ev[ev.imag > 0]
         data[label] = ev
         ax.plot(ev.real, ev.imag, ".", ms=3, label=label)
+    # name the modes: shade the bands in which wobble and weave are sought
+    for (lo, hi), name, shade in ((WOBBLE_BAND, "wobble band", "0.93"),
+                                  (WEAVE_BAND, "weave band", "0.97")):
+        ax.axhspan(lo, hi, color=shade, zorder=0)
+        ax.annotate(f"{name} ({lo:g}–{hi:g} rad/s)", xy=(0.01, hi), xycoords=("axes fraction",
+                    "data"), va="top", fontsize=7, color="0.35", clip_on=True)
     ax.axvline(0, color="k", lw=0.5)
-    ax.set_xlabel("real part (1/s)")
-    ax.set_ylabel("imaginary part (rad/s)")
+    ax.set_xlabel("real part Re λ (1/s)")
+    ax.set_ylabel("imaginary part Im λ (rad/s)")
     ax.set_title(f"root loci over speed, roll {roll_deg:g} deg")
-    ax.legend()
+    ax.legend(loc="upper right", fontsize=8)
     return fig, data
 
 

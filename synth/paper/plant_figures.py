@@ -1,10 +1,14 @@
 """The study's plant figures (Figs 5–10) drawn from any ModelGrid, with their numbers.
 
 Works on the shipped plant and on the synthetic test plant alike: only the grid's linear
-models are used.  Wobble and weave are picked per model as the least-damped mode whose
-damped frequency lies in :data:`synth.design.robustness.WOBBLE_BAND` /
-:data:`~synth.design.robustness.WEAVE_BAND` (rad/s).  Every function returns
-``(figure, numbers)``; ``numbers`` holds what the report quotes.
+models are used.  Wobble and weave are picked at the highest speed as the least-damped mode
+whose damped frequency lies in :data:`synth.design.robustness.WOBBLE_BAND` /
+:data:`~synth.design.robustness.WEAVE_BAND` (rad/s), where the two are far apart, and
+followed down in speed by continuation (the nearest eigenvalue at the next lower speed).
+Picking the least-damped mode in the band at every speed labelled a speed-independent
+12.3 rad/s mode "weave" on the shipped plant at 7–21 m/s, while the weave itself falls to
+about 3.4 rad/s there (as the calibration's eigenvector-named weave does).  Every
+function returns ``(figure, numbers)``; ``numbers`` holds what the report quotes.
 """
 
 from __future__ import annotations
@@ -53,10 +57,27 @@ def pick(ev: np.ndarray, band: tuple[float, float]) -> complex:
     return complex(sel[np.argmax(sel.real / np.abs(sel))])
 
 
+def follow(eigenvalues: np.ndarray, band: tuple[float, float]) -> np.ndarray:
+    """One mode per model of a speed sweep (models in increasing speed): the band pick at the
+    highest speed, then at each lower speed the eigenvalue (Im λ > 0) nearest the previous
+    one.  NaN throughout if the band holds no mode at the highest speed."""
+    out = np.full(len(eigenvalues), complex(np.nan, np.nan))
+    if not len(eigenvalues):
+        return out
+    current = pick(eigenvalues[-1], band)
+    if not np.isfinite(current.real):
+        return out
+    for i in range(len(eigenvalues) - 1, -1, -1):
+        upper = eigenvalues[i][eigenvalues[i].imag > 0]
+        current = complex(upper[np.argmin(np.abs(upper - current))])
+        out[i] = current
+    return out
+
+
 def tracks(eigenvalues: np.ndarray) -> dict[str, np.ndarray]:
-    """Wobble and weave picks per model, shape (n_models,)."""
-    return {"wobble": np.array([pick(e, WOBBLE_BAND) for e in eigenvalues]),
-            "weave": np.array([pick(e, WEAVE_BAND) for e in eigenvalues])}
+    """Wobble and weave per model of a speed sweep (models in increasing speed), shape
+    (n_models,), followed by continuation from the highest speed (:func:`follow`)."""
+    return {"wobble": follow(eigenvalues, WOBBLE_BAND), "weave": follow(eigenvalues, WEAVE_BAND)}
 
 
 def _locus_axes(ax, title: str) -> None:
@@ -137,6 +158,8 @@ def rolled_loci(grid: ModelGrid, damper: float = NOMINAL_DAMPER):
             "speed_low": float(sub.speed[0]), "speed_high": float(sub.speed[-1])}
     for ax in list(axes.flat)[len(rolls):]:
         ax.axis("off")
+    for ax in axes.flat:
+        ax.label_outer()          # shared axes: label only the outer ones
     fig.colorbar(sm, ax=axes, label="speed (m/s)", shrink=0.8)
     return fig, numbers
 
@@ -239,7 +262,8 @@ def element_effect(grid: ModelGrid, element: str):
             "weave_max_real_part": float(np.nanmax(picks["weave"].real))}
     _locus_axes(ax, f"effect of a steering {element}, roll {sub.roll_deg[0]:g} deg, "
                     f"{sub.speed.min():g}–{sub.speed.max():g} m/s")
-    ax.legend(fontsize=7, ncol=2, loc="lower left")
+    # below the axes: inside, the legend hid the low-speed weave (bottom left)
+    ax.legend(fontsize=7, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.11))
     ax.annotate("lines broken where the pick changes branch", xy=(0.99, 0.99),
                 xycoords="axes fraction", ha="right", va="top", fontsize=8)
     return fig, numbers
@@ -277,7 +301,8 @@ def nyquist_near_minus_one(grid: ModelGrid, designs: dict, roll_deg: float, spee
     ax.set_title(f"Nyquist plots of L = jωYG near −1, roll {roll_deg:g} deg, {speed:g} m/s "
                  "(ω 3–300 rad/s)", fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="lower right")
+    # below the axes: inside, the legend hid the large loops of the networks
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2)
     return fig, closest
 
 

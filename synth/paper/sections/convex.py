@@ -152,9 +152,10 @@ def _curve_figure(ctx: PaperContext, points: list[dict]):
         if J is not None:
             ax.axhline(J, color=f"C{i}", ls="--", lw=1, label=f"{name} (SQP) {J:.4g}")
     ax.set_xlabel("McMillan degree n")
-    ax.set_ylabel("J_f")
+    ax.set_ylabel("J_f (dimensionless)")
     ax.set_title("best J_f found against admittance degree", fontsize=10)
     ax.xaxis.get_major_locator().set_params(integer=True)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    # beside the axes: inside, the legend hid the SC-1 line and the curve's first points
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     return fig
