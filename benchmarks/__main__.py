@@ -4,7 +4,9 @@ Each ``bench_*.py`` module exposes ``run(quick) -> list of rows`` (schema:
 :data:`ROW_KEYS`, built by :func:`benchmarks.timing.row`).  The runner checks each row's
 schema, records the machine (CPU, BLAS, load average before and after: a loaded machine
 inflates every time), lists which of the issue's benchmark areas (:data:`AREAS`) have
-rows, and reports every target as met or not met.
+rows, and reports every target as met or not met.  :data:`TARGETS` lists the speed
+targets the other issues state; :func:`target_coverage` finds the rows that check each one
+and flags a stated target that no row checks ("no row").
 """
 
 from __future__ import annotations
@@ -37,6 +39,58 @@ AREAS = {
     "search throughput": "bench_search",
     "network admittances": "bench_networks",
 }
+
+
+#: Speed targets stated by the other issues: (issue, target as stated, module, words every
+#: checking row's name holds, fragment its target holds).  Kept next to AREAS so a target
+#: that no benchmark checks shows up as "no row" in the coverage table.
+TARGETS = (
+    ("6", "J_f of one parameter vector over the grid ≤ 1 ms", "bench_design", ("J_f", "one"),
+     "≤ 1 ms"),
+    ("6", "J_f of 100 vectors batched ≤ 20 ms", "bench_design", ("J_f", "100", "batched"),
+     "≤ 20 ms"),
+    ("6", "J_t ≤ 30 ms", "bench_design", ("J_t",), "≤ 30 ms"),
+    ("6", "one SQP optimisation ≤ 30 s on 2 cores", "bench_design", ("SQP",), "≤ 30 s"),
+    ("6", "one SQP optimisation ≤ 30 s: SC-5 on the shipped plant", "bench_design",
+     ("SQP", "SC-5", "shipped"), "≤ 30 s"),
+    ("6", "J_f ≥ 100× faster than a python-control loop", "bench_design", ("J_f",), "≥ 100×"),
+    ("7", "SC-5 by the convex method ≤ 10 s on 2 cores", "bench_convex", ("convex", "SC-5"),
+     "≤ 10 s"),
+    ("7", "degree 6 (convex) ≤ 60 s", "bench_convex", ("degree-6",), "≤ 60 s"),
+    ("8", "any biquadratic realised and verified by Bott–Duffin ≤ 50 ms", "bench_realize",
+     ("Bott–Duffin", "biquadratic"), "≤ 50 ms"),
+    ("8", "catalogue search over all networks ≤ 6 elements ≤ 30 s", "bench_realize",
+     ("catalogue", "≤ 6"), "≤ 30 s"),
+    ("9", "all series-parallel networks ≤ 5 elements optimised in ≤ 10 min on 2 cores",
+     "bench_search", ("≤ 5",), "≤ 10 min"),
+    ("9", "≤ 6 elements in ≤ 45 min", "bench_search", ("≤ 6",), "≤ 45 min"),
+    ("9", "speed-up with 2 workers ≥ 1.8×", "bench_search", ("speed-up",), "≥ 1.8×"),
+    ("9", "throughput in topologies per minute recorded", "bench_search", ("throughput",),
+     "topologies per minute"),
+)
+
+
+def _norm(text) -> str:
+    return " ".join(str(text or "").split())
+
+
+def target_coverage(rows: list[dict], errors: dict[str, str], chosen: list[str]) -> list[dict]:
+    """Per stated target (:data:`TARGETS`): the rows that check it and how many met it;
+    status "met", "not met" (some row missed it), "no row" (nothing checks it: a gap),
+    "module failed" or "not run (--only)"."""
+    out = []
+    for issue, stated, module, words, fragment in TARGETS:
+        mine = [r for r in rows if r.get("module") == module
+                and all(w in _norm(r.get("name")) for w in words)
+                and _norm(fragment) in _norm(r.get("target"))]
+        met = sum(bool(r.get("met")) for r in mine)
+        status = ("module failed" if module in errors and not mine else
+                  "not run (--only)" if module not in chosen else
+                  "no row" if not mine else "met" if met == len(mine) else "not met")
+        out.append({"issue": issue, "target": stated, "module": module, "status": status,
+                    "rows": [r.get("name") for r in mine], "met": met,
+                    "not_met": len(mine) - met})
+    return out
 
 
 def machine_info() -> dict:
@@ -118,6 +172,15 @@ def to_markdown(results: dict) -> str:
     for c in results["coverage"]:
         lines.append(f"| {c['area']} | `{c['module']}` | {c['status']} | {c['rows']} | "
                      f"{c['met']} | {c['not_met']} |")
+    lines += ["", "## Targets stated by the other issues", "",
+              "Each target as its issue states it, the rows that check it, and whether they "
+              "met it; \"no row\" is a target no benchmark checks yet.", "",
+              "| issue | target | module | status | rows met / checking |",
+              "|---|---|---|---|---|"]
+    for t in results.get("targets", []):
+        lines.append(f"| {t['issue']} | {t['target']} | `{t['module']}` | "
+                     f"{'**' + t['status'] + '**' if t['status'] != 'met' else 'met'} | "
+                     f"{t['met']} / {len(t['rows'])} |")
     if results["schema_problems"]:
         lines += ["", "## Rows with schema problems", ""]
         lines += [f"- {name}: {', '.join(p)}" for name, p in results["schema_problems"].items()]
@@ -174,6 +237,7 @@ def main(argv: list[str] | None = None) -> int:
                "load_after": [round(x, 2) for x in os.getloadavg()] if hasattr(os, "getloadavg") else None,
                "rows": rows, "errors": errors, "schema_problems": problems,
                "coverage": coverage(rows, errors, modules, chosen),
+               "targets": target_coverage(rows, errors, chosen),
                "summary": {"rows": len(rows), "met": sum(bool(r["met"]) for r in rows),
                            "not_met": sum(not r["met"] for r in rows)}}
     out = Path(args.output)

@@ -1,0 +1,42 @@
+"""The benchmark runner's table of targets stated by the other issues: each target finds
+the rows that check it, and a target that no row checks is flagged, not hidden."""
+
+from __future__ import annotations
+
+from benchmarks.__main__ import TARGETS, discover, target_coverage, to_markdown
+
+
+def _row(module: str, name: str, target: str, met: bool) -> dict:
+    return {"module": module, "name": name, "target": target, "met": met, "median_s": 1.0,
+            "spread_s": 0.0, "repeats": 1, "baseline_median_s": None, "ratio": None}
+
+
+def test_every_target_names_an_existing_module():
+    modules = discover()
+    assert {m for _, _, m, _, _ in TARGETS} <= set(modules)
+    assert {issue for issue, *_ in TARGETS} == {"6", "7", "8", "9"}
+
+
+def test_targets_are_met_not_met_or_missing():
+    rows = [_row("bench_design", "J_f, one SC-3 vector, 560 models", "≤ 1 ms", True),
+            _row("bench_design", "J_t (Hessenberg), SC-3", "≤ 30 ms", True),
+            _row("bench_design", "J_t (1 thread), SC-3", "≤ 30 ms", False),
+            _row("bench_convex", "convex SC-5 J_f", "≤  10 s on 2 cores", True)]
+    by_target = {t["target"]: t for t in target_coverage(rows, {}, discover())}
+    assert by_target["J_f of one parameter vector over the grid ≤ 1 ms"]["status"] == "met"
+    jt = by_target["J_t ≤ 30 ms"]
+    assert (jt["status"], jt["met"], jt["not_met"]) == ("not met", 1, 1)
+    assert by_target["SC-5 by the convex method ≤ 10 s on 2 cores"]["status"] == "met"
+    assert by_target["degree 6 (convex) ≤ 60 s"]["status"] == "no row"
+    # a module that was not run is not reported as a missing row
+    assert {t["status"] for t in target_coverage(rows, {}, ["bench_design"])
+            if t["module"] == "bench_search"} == {"not run (--only)"}
+
+
+def test_targets_table_is_in_the_markdown():
+    results = {"generated": "now", "quick": True, "elapsed_s": 1.0, "rows": [], "errors": {},
+               "coverage": [], "schema_problems": {}, "machine": {}, "load_after": None,
+               "targets": target_coverage([], {}, discover())}
+    md = to_markdown(results)
+    assert "## Targets stated by the other issues" in md
+    assert md.count("**no row**") == len(TARGETS)
