@@ -1,43 +1,55 @@
-"""Topology search on the shipped 560-trim plant: throughput, 2-worker speed-up, projections.
+"""Topology search on the shipped 560-trim plant: 2-worker speed-up, throughput, ≤ 5 / ≤ 6.
 
 Every row is measured on the shipped calibrated plant (``load_plant(None)``) with the
-search's default optimiser and budget (``SearchSpec``: method "sqp" — the active-set J_f
-optimiser of :mod:`synth.search.active_set` — 8 random starts, 100 iterations), on a
-fixed sample of admittance families spread over the element counts (:data:`SAMPLE`:
-evenly spaced through each size's families in key order).  The same sample is searched
-with 1 worker and with 2 workers in the same run (order alternated over repeats, results
-required identical bit for bit).  Times include starting the workers (each opens the
-memory-mapped plant cache once); the fork server is started by an untimed warm-up.
+search's default optimiser and budget (``SearchSpec()``: method "sqp", 8 random starts,
+100 iterations), through the real runner, local engine and store.
+
+Samples (fixed seed :data:`SEED`, so the same families every run):
+
+* **speed-up sample** — :data:`SPEEDUP_SAMPLE`: 24 real admittance families of 3–5
+  elements drawn at random within each element count.  Searched with 1 worker and with
+  2 workers in the same run (order alternated over the repeats against drift in the
+  load), results required identical bit for bit.  Each timed run starts its own pool,
+  whose workers each open the memory-mapped plant cache once (start-up is inside the
+  timing, amortised over the run); the fork server is started by an untimed warm-up.
+* **extra sizes** — :data:`EXTRA_SAMPLE`: families of 1 and 2 elements and 6-element
+  stand-ins (irreducible series-parallel networks of 6 elements; the family enumeration
+  at 6 elements takes longer than this benchmark), run once on 2 workers, so that every
+  element count a projection uses is measured.
 
 Rows:
 
-* **speed-up** — wall time with 2 workers against 1; target ≥ 1.8.  Recorded with the
-  load average and ``machine_parallel_ceiling``, the speed-up two processes of pure CPU
-  work get on the machine at that moment (≈ 2 idle; a shared machine offers less).
-* **throughput** — topologies per minute with 1 and with 2 workers (wall), and the CPU
-  seconds per topology (the workers' ``process_time``, least inflated by load).
-* **projections** — wall time for every family of ≤ 5 elements (384 families: the search
-  optimises one per admittance family; they hold the 551 networks) and ≤ 6:
-  ``Σ_n count_n · t_n / 2`` with ``t_n`` the mean measured time of a size-n family and 2
-  workers perfectly balanced (the tail is one task).  Two variants: from the measured
-  per-task wall times of the 2-worker run (what this machine gave, load included) — the
-  one checked against the target — and from per-task CPU times (what two idle cores
-  would give).  For ≤ 6 the family count at 6 elements is bounded by the network count
-  (2,202 networks; a family has at least one), so that projection is an upper bound;
-  ``t_6`` comes from 6-element networks of the sample (full run) or, with ``--quick``,
-  from ``t_5 · t_5/t_4`` (labelled extrapolated).
-* **optimiser** (full run only) — CPU time of the design package's full-grid SQP
-  (method "sqp-full", the previous search optimiser) against the active-set one on one
-  family, and both J values.
+* **speed-up** — wall time with 1 worker over wall time with 2; target ≥ 1.8.  Beside it
+  the machine's parallel ceiling measured in the same run (:func:`parallel_ceiling`,
+  before and after the search runs: a pure-numpy CPU job on 1 process and on 2), the
+  load average, the workers' CPU seconds in each run (equal when nothing is duplicated),
+  the parent's CPU seconds and the 2-worker run's overhead (wall − Σ task wall / 2:
+  start-up, tail and parent).
+* **throughput** — topologies per minute of the sample with 1 and 2 workers (measured),
+  and per element count (``60 · 2 / t_n`` from the mean 2-worker task wall time ``t_n``,
+  with the mean CPU seconds per family).
+* **≤ 5 / ≤ 6 elements** — projected as ``Σ_n count_n · t_n / 2`` (2 workers, perfectly
+  balanced), labelled "projected", from wall times per task (load included) and, as a
+  second figure, from CPU times.  The 6-element family count is bounded by the network
+  count (2,202), so the ≤ 6 projection is an upper bound.  In a full run (not
+  ``--quick``) the ≤ 5 search is actually run — enumeration, all 384 families, 2 workers,
+  into a temporary store, references not included (the target is about the networks) —
+  and its wall time is the row; ≤ 6 stays projected (it would take hours at today's cost).
+* **optimiser** (full run only) — CPU time of the full-grid SQP ("sqp-full") against the
+  active-set one on one family, and both J values.
 """
 
 from __future__ import annotations
 
+import concurrent.futures as cf
+import multiprocessing
 import os
+import random
 import statistics
 import tempfile
 import time
 from collections import Counter
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -46,15 +58,20 @@ import numpy as np
 from benchmarks.timing import row
 from synth.design.plant_source import PlantNotAvailableError, load_plant
 from synth.networks import Network
+from synth.search.engines import SINGLE_THREAD_ENV
 from synth.search.runner import SearchSpec, run_search
 from synth.search.store import ResultStore
 
 TARGET_SPEEDUP = 1.8
 TARGETS = {5: 600.0, 6: 2700.0}                   # elements: seconds (issue 9)
 NETWORKS_AT_6 = 2202                              # count_networks(6)[6]: bounds families
-#: Families per element count in the sample (full run, quick run).
-SAMPLE = {False: {1: 1, 2: 2, 3: 2, 4: 4, 5: 6}, True: {1: 1, 2: 1, 3: 1, 4: 1, 5: 2}}
-SIX_SAMPLE = 3                                    # 6-element stand-ins (full run)
+SEED = 9
+#: Families per element count of the speed-up sample (both modes: the target needs it).
+SPEEDUP_SAMPLE = {3: 6, 4: 8, 5: 10}
+#: Families (6: stand-in networks) per element count measured only for the projections.
+EXTRA_SAMPLE = {True: {1: 1, 2: 2, 6: 2}, False: {1: 3, 2: 6, 6: 4}}
+#: Eigenvalue problems per unit of the pure-numpy ceiling job (≈ 1 s on an idle core).
+CEILING_WORK = 3000
 
 
 @dataclass(frozen=True)
@@ -69,41 +86,46 @@ class _Sampled:
 def _families() -> list:
     from topologies import iter_families
 
-    return list(iter_families(5))
+    return sorted(iter_families(5), key=lambda f: f.key)
 
 
-def _pick(items: list, k: int) -> list:
-    """``k`` items evenly spaced through ``items`` (first and last included)."""
-    if k >= len(items):
-        return list(items)
-    return [items[int(i)] for i in np.linspace(0, len(items) - 1, k).round()]
+def _six_standins() -> list:
+    from topologies import canonical_key, iter_networks, mcmillan_degree
+
+    six = sorted(iter_networks(6, min_elements=6), key=canonical_key)
+    return [_Sampled(canonical_key(n), n, mcmillan_degree(n)) for n in six]
 
 
-def sample(families: list, quick: bool) -> list:
-    """The fixed benchmark sample: per element count, evenly spaced in key order."""
+def draw(families: list, counts: dict[int, int], seed: int = SEED) -> list:
+    """``counts[n]`` families of ``n`` elements each, drawn with ``seed`` (in key order)."""
+    rng = random.Random(seed)
     by_size: dict[int, list] = {}
-    for f in sorted(families, key=lambda f: f.key):
+    for f in families:
         by_size.setdefault(f.representative.element_count, []).append(f)
-    out = [f for n, k in SAMPLE[quick].items() for f in _pick(by_size.get(n, []), k)]
-    if not quick:
-        from topologies import canonical_key, iter_networks, mcmillan_degree
-
-        six = sorted(iter_networks(6, min_elements=6), key=canonical_key)
-        out += [_Sampled(canonical_key(n), n, mcmillan_degree(n))
-                for n in _pick(six, SIX_SAMPLE)]
+    out = []
+    for n, k in sorted(counts.items()):
+        pool = by_size.get(n, [])
+        out += sorted(rng.sample(pool, min(k, len(pool))), key=lambda f: f.key)
     return out
 
 
-def _timed_run(spec: SearchSpec, plant, families, jobs: int, folder: Path, tag: str):
+@dataclass
+class _Run:
+    jobs: int
+    wall_s: float
+    parent_cpu_s: float
+    records: dict
+
+
+def _timed_run(spec: SearchSpec, plant, families, jobs: int, path: Path) -> _Run:
     grid, fr = plant
-    path = folder / f"{tag}.sqlite"
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     summary = run_search(spec, grid, path, fr=fr, engine="local", jobs=jobs,
                          families=families, progress=False)
-    elapsed = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     with ResultStore(path) as store:
         records = {r.family_key: r for r in store.results(summary.scope, role=None)}
-    return elapsed, records
+    return _Run(jobs, wall, cpu, records)
 
 
 def _load() -> list[float] | None:
@@ -114,28 +136,51 @@ def _load() -> list[float] | None:
         return None
 
 
-def _burn(n: int) -> int:
-    total = 0
-    for i in range(n):
-        total += i
+def numpy_job(n: int) -> float:
+    """Pure-numpy CPU work like the search's inner loop: ``n`` eigenvalue problems of one
+    fixed 40 × 40 matrix (no I/O; one BLAS thread in the ceiling's workers)."""
+    a = np.random.default_rng(0).standard_normal((40, 40))
+    total = 0.0
+    for _ in range(n):
+        total += float(np.abs(np.linalg.eigvals(a)).max())
     return total
 
 
-def machine_parallel_ceiling(n: int = 4_000_000) -> float:
-    """Speed-up two processes get on this machine right now for pure CPU work (no memory,
-    no I/O): the ceiling any 2-worker measurement can reach (≈ 2 on an idle 2-core box)."""
-    import multiprocessing
+@contextmanager
+def _pinned_env():
+    """BLAS/OpenMP on one thread in processes started inside (read at numpy import)."""
+    saved = {k: os.environ.get(k) for k in SINGLE_THREAD_ENV}
+    os.environ.update(SINGLE_THREAD_ENV)
+    try:
+        yield
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
 
-    t0 = time.perf_counter()
-    _burn(n)
-    _burn(n)
-    serial = time.perf_counter() - t0
-    with multiprocessing.get_context("spawn").Pool(2) as pool:
-        pool.map(_burn, [1000, 1000])                   # start-up outside the timing
-        t0 = time.perf_counter()
-        pool.map(_burn, [n, n], chunksize=1)
-        parallel = time.perf_counter() - t0
-    return serial / parallel
+
+def parallel_ceiling(work: int = CEILING_WORK) -> dict:
+    """Speed-up of two units of :func:`numpy_job` on 2 processes against 1 process, now.
+
+    Both pools are spawned (numpy imported with one BLAS thread) and warmed before timing;
+    the 1- and 2-process timings alternate (1, 2, 2, 1) and the medians are compared, so
+    a change of load during the measurement shows in the spread rather than the ratio.
+    About 2 on an idle 2-core machine; less when other work shares the cores.
+    """
+    ctx = multiprocessing.get_context("spawn")
+    with _pinned_env(), cf.ProcessPoolExecutor(1, mp_context=ctx) as one, \
+            cf.ProcessPoolExecutor(2, mp_context=ctx) as two:
+        for pool in (one, two):
+            list(pool.map(numpy_job, [10, 10]))
+        times: dict[int, list[float]] = {1: [], 2: []}
+        for jobs, pool in ((1, one), (2, two), (2, two), (1, one)):
+            t0 = time.perf_counter()
+            list(pool.map(numpy_job, [work, work], chunksize=1))
+            times[jobs].append(time.perf_counter() - t0)
+    t1, t2 = statistics.median(times[1]), statistics.median(times[2])
+    return {"ceiling": t1 / t2, "one_process_s": times[1], "two_processes_s": times[2]}
 
 
 def _cpu(record) -> float:
@@ -151,14 +196,127 @@ def _per_size(records: dict, value) -> dict[int, float]:
 
 
 def _project(counts: dict[int, int], t: dict[int, float], workers: int = 2) -> float:
+    """``Σ_n counts[n] · t[n] / workers``; every element count must have been measured."""
+    missing = sorted(set(counts) - set(t))
+    if missing:
+        raise ValueError(f"no measured task time at {missing} elements to project from")
     return sum(counts[n] * t[n] for n in counts) / workers
 
 
-def _six(t: dict[int, float]) -> tuple[float, bool]:
-    """Mean time of a 6-element family: measured, or extrapolated geometrically."""
-    if 6 in t:
-        return t[6], False
-    return t[5] * t[5] / t[4], True
+def _same(a: dict, b: dict) -> bool:
+    return a.keys() == b.keys() and all(a[k].same_result(b[k]) for k in a)
+
+
+def speedup_rows(plant, fams: list, quick: bool, folder: Path) -> tuple[list[dict], dict]:
+    """1 worker against 2 on ``fams``; returns the rows and the 2-worker records."""
+    spec = SearchSpec(max_elements=6, references=False)
+    _timed_run(spec, plant, fams[:1], 2, folder / "warm-up.sqlite")    # starts the fork server
+    load_before, ceiling_before = _load(), parallel_ceiling()
+    repeats = 1 if quick else 2
+    runs: dict[int, list[_Run]] = {1: [], 2: []}
+    for i in range(repeats):
+        for jobs in ((1, 2) if i % 2 == 0 else (2, 1)):            # alternate against drift
+            runs[jobs].append(_timed_run(spec, plant, fams, jobs, folder / f"j{jobs}r{i}.sqlite"))
+    ceiling_after, load_after = parallel_ceiling(), _load()
+    r1, r2 = runs[1][0].records, runs[2][0].records
+    if not all(_same(r1, run.records) for run in runs[1] + runs[2]):
+        raise AssertionError("1-worker and 2-worker searches differ")
+    w1 = statistics.median(run.wall_s for run in runs[1])
+    w2 = statistics.median(run.wall_s for run in runs[2])
+    sizes = dict(sorted(Counter(r.element_count for r in r1.values()).items()))
+    label = (f"{len(fams)} families of {min(sizes)}–{max(sizes)} elements {sizes}, seed {SEED}, "
+             "shipped 560-trim plant")
+    cpu1, cpu2 = sum(_cpu(r) for r in r1.values()), sum(_cpu(r) for r in r2.values())
+    walls2 = [run.wall_s for run in runs[2]]
+    rows = [row(
+        f"search speed-up, 2 workers vs 1 ({label})", w2, max(walls2) - min(walls2), repeats,
+        f"≥ {TARGET_SPEEDUP}× with 2 workers (wall)", w1 / w2 >= TARGET_SPEEDUP, w1,
+        machine_parallel_ceiling=[ceiling_before["ceiling"], ceiling_after["ceiling"]],
+        ceiling_detail=[ceiling_before, ceiling_after],
+        load_average_before_after=[load_before, load_after],
+        worker_cpu_s_1_worker=cpu1, worker_cpu_s_2_workers=cpu2,
+        parent_cpu_s=[run.parent_cpu_s for run in runs[1] + runs[2]],
+        overhead_2_workers_s=w2 - sum(r.elapsed_s for r in r2.values()) / 2,
+        walls_1_worker_s=[run.wall_s for run in runs[1]], walls_2_workers_s=walls2,
+        cpu_count=os.cpu_count())]
+    for jobs, wall in ((1, w1), (2, w2)):
+        rows.append(row(f"search throughput, {jobs} worker{'s' * (jobs > 1)} ({label})", wall,
+                        0.0, repeats, "topologies per minute (recorded)", True,
+                        throughput_per_min=60.0 * len(fams) / wall,
+                        cpu_s_per_topology=cpu1 / len(fams), load_average=load_after))
+    return rows, r2
+
+
+def projection_rows(plant, records: dict, families: list, quick: bool, folder: Path,
+                    ) -> list[dict]:
+    """Per-size throughput and the ≤ 5 / ≤ 6 projections from ``records`` plus the extra
+    sizes (run here on 2 workers)."""
+    extra = draw(families, {n: k for n, k in EXTRA_SAMPLE[quick].items() if n < 6})
+    extra += draw(_six_standins(), {6: EXTRA_SAMPLE[quick][6]})
+    run = _timed_run(SearchSpec(max_elements=6, references=False), plant, extra, 2,
+                     folder / "extra.sqlite")
+    both = records | run.records
+    t_wall, t_cpu = _per_size(both, lambda r: r.elapsed_s), _per_size(both, _cpu)
+    measured = dict(sorted(Counter(r.element_count for r in both.values()).items()))
+    load = _load()
+    rows = [row(f"search throughput at {n} element{'s' * (n > 1)}, 2 workers, from the mean "
+                f"task time of {measured[n]} famil{'ies' if measured[n] > 1 else 'y'}"
+                + (" (6-element stand-in networks)" if n == 6 else ""), t_wall[n], 0.0,
+                measured[n], "topologies per minute per element count (recorded)", True,
+                throughput_per_min=60.0 * 2 / t_wall[n], cpu_s_per_topology=t_cpu[n],
+                load_average=load) for n in t_wall]
+    counts = dict(sorted(Counter(f.representative.element_count for f in families).items()))
+    for elements, budget in TARGETS.items():
+        c = dict(counts) | ({6: NETWORKS_AT_6} if elements == 6 else {})
+        what = (f"all {sum(c.values())} families" if elements == 5 else
+                f"≤ {sum(c.values())} families (6-element count bounded by networks)")
+        wall, cpu = _project(c, t_wall), _project(c, t_cpu)
+        why = ("" if quick else "; measured below" if elements == 5 else
+               "; not run: this projection exceeds the benchmark's budget")
+        rows.append(row(
+            f"projected search time, {what} ≤ {elements} elements, 2 workers, shipped plant, "
+            f"references not included (from measured task times of {measured} families"
+            f"{why})",
+            wall, 0.0, 1, f"≤ {budget / 60:.0f} min", wall <= budget, projection=True,
+            projected_from_cpu_s=cpu, mean_task_wall_s=t_wall, mean_task_cpu_s=t_cpu,
+            family_counts=c, load_average=load))
+    return rows
+
+
+def full_search_row(plant, folder: Path, max_elements: int = 5) -> dict:
+    """Actually search every family of ≤ ``max_elements`` elements on 2 workers."""
+    grid, fr = plant
+    spec = SearchSpec(max_elements=max_elements, references=False)
+    load_before = _load()
+    t0, c0 = time.perf_counter(), time.process_time()
+    summary = run_search(spec, grid, folder / f"all{max_elements}.sqlite", fr=fr,
+                         engine="local", jobs=2, progress=False)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    with ResultStore(folder / f"all{max_elements}.sqlite") as store:
+        records = store.results(summary.scope, role=None)
+    budget = TARGETS.get(max_elements, float("inf"))
+    return row(f"search of every family ≤ {max_elements} elements ({summary.planned} "
+               "families), 2 workers, shipped plant, enumeration included, references not "
+               "included (measured)", wall, 0.0, 1, f"≤ {budget / 60:.0f} min", wall <= budget,
+               families=summary.planned, computed=summary.computed, failed=summary.failed,
+               unstable=summary.unstable, worker_cpu_s=sum(_cpu(r) for r in records),
+               parent_cpu_s=cpu, load_average_before_after=[load_before, _load()])
+
+
+def optimiser_row(plant, fams: list, folder: Path) -> dict:
+    """The previous optimiser (full-grid SQP) against the active-set one, one family."""
+    family = next(f for f in fams if f.representative.element_count == 4)
+    out = {}
+    for method in ("sqp-full", "sqp"):
+        spec = SearchSpec(max_elements=6, references=False, method=method)
+        out[method] = _timed_run(spec, plant, [family], 1,
+                                 folder / f"opt-{method}.sqlite").records[family.key]
+    old, new = out["sqp-full"], out["sqp"]
+    return row(f"search optimiser: active-set SQP vs full-grid SQP, CPU time, "
+               f"{family.representative} (shipped plant)", _cpu(new), 0.0, 1,
+               "faster than the full-grid SQP, J within 0.1 %", _cpu(old) > _cpu(new)
+               and new.J is not None and old.J is not None and new.J <= old.J * 1.001,
+               _cpu(old), J_active_set=new.J, J_full=old.J, load_average=_load())
 
 
 def throughput_rows(quick: bool, folder: Path) -> list[dict]:
@@ -168,74 +326,13 @@ def throughput_rows(quick: bool, folder: Path) -> list[dict]:
         return [row("search on the shipped plant", 0.0, 0.0, 0, "shipped plant", False,
                     skipped=str(exc))]
     families = _families()
-    counts5 = dict(sorted(Counter(f.representative.element_count for f in families).items()))
-    fams = sample(families, quick)
-    spec = SearchSpec(max_elements=6, references=False)
-    _timed_run(spec, plant, fams[:1], 2, folder, "warm-up")        # starts the fork server
-    repeats = 1 if quick else 2
-    walls: dict[int, list[float]] = {1: [], 2: []}
-    runs: dict[int, dict] = {}
-    for i in range(repeats):
-        for jobs in ((1, 2) if i % 2 == 0 else (2, 1)):            # alternate against drift
-            elapsed, records = _timed_run(spec, plant, fams, jobs, folder, f"j{jobs}r{i}")
-            walls[jobs].append(elapsed)
-            runs.setdefault(jobs, records)
-    r1, r2 = runs[1], runs[2]
-    if r1.keys() != r2.keys() or not all(r1[k].same_result(r2[k]) for k in r1):
-        raise AssertionError("1-worker and 2-worker searches differ")
-    w1, w2 = statistics.median(walls[1]), statistics.median(walls[2])
-    cpu_total = sum(_cpu(r) for r in r1.values())
-    load, ceiling = _load(), machine_parallel_ceiling()
-    sizes = dict(sorted(Counter(r.element_count for r in r1.values()).items()))
-    label = f"{len(fams)} families of 1–{max(sizes)} elements {sizes}, shipped 560-trim plant"
-    rows = [row(f"search speed-up, 2 workers vs 1 ({label})", w2, max(walls[2]) - min(walls[2]),
-                repeats, f"≥ {TARGET_SPEEDUP}× with 2 workers", w1 / w2 >= TARGET_SPEEDUP, w1,
-                load_average=load, machine_parallel_ceiling=ceiling,
-                worker_cpu_s=cpu_total, cpu_count=os.cpu_count())]
-    for jobs, wall in ((1, w1), (2, w2)):
-        rows.append(row(f"search throughput, {jobs} worker{'s' * (jobs > 1)} ({label})", wall,
-                        0.0, repeats, "topologies per minute (recorded)", True,
-                        throughput_per_min=60.0 * len(fams) / wall,
-                        cpu_s_per_topology=cpu_total / len(fams), load_average=load))
-    t_wall = _per_size(r2, lambda r: r.elapsed_s)
-    t_cpu = _per_size(r1, _cpu)
-    for elements, budget in TARGETS.items():
-        counts = dict(counts5)
-        extrapolated = False
-        if elements == 6:
-            t6w, extrapolated = _six(t_wall)
-            t6c, _ = _six(t_cpu)
-            t_wall, t_cpu = t_wall | {6: t6w}, t_cpu | {6: t6c}
-            counts[6] = NETWORKS_AT_6
-        wall_proj, cpu_proj = _project(counts, t_wall), _project(counts, t_cpu)
-        what = (f"all {sum(counts.values())} families" if elements == 5 else
-                f"≤ {sum(counts.values())} families (6-element count bounded by networks)")
-        rows.append(row(
-            f"projected search time, {what} ≤ {elements} elements, 2 workers, shipped plant "
-            f"(from the {label} sample{'; t_6 extrapolated' if extrapolated else ''})",
-            wall_proj, 0.0, 1, f"≤ {budget / 60:.0f} min", wall_proj <= budget,
-            projection=True, projected_from_cpu_s=cpu_proj,
-            mean_task_wall_s=t_wall, mean_task_cpu_s=t_cpu, family_counts=counts,
-            load_average=_load()))
+    fams = draw(families, SPEEDUP_SAMPLE)
+    rows, records = speedup_rows(plant, fams, quick, folder)
+    rows += projection_rows(plant, records, families, quick, folder)
     if not quick:
+        rows.append(full_search_row(plant, folder))
         rows.append(optimiser_row(plant, fams, folder))
     return rows
-
-
-def optimiser_row(plant, fams: list, folder: Path) -> dict:
-    """The previous optimiser (full-grid SQP) against the active-set one, one family."""
-    family = next(f for f in fams if f.representative.element_count == 4)
-    out = {}
-    for method in ("sqp-full", "sqp"):
-        spec = SearchSpec(max_elements=6, references=False, method=method)
-        _, records = _timed_run(spec, plant, [family], 1, folder, f"opt-{method}")
-        out[method] = records[family.key]
-    old, new = out["sqp-full"], out["sqp"]
-    return row(f"search optimiser: active-set SQP vs full-grid SQP, CPU time, "
-               f"{family.representative} (shipped plant)", _cpu(new), 0.0, 1,
-               "faster than the full-grid SQP, J within 0.1 %", _cpu(old) > _cpu(new)
-               and new.J is not None and old.J is not None and new.J <= old.J * 1.001,
-               _cpu(old), J_active_set=new.J, J_full=old.J, load_average=_load())
 
 
 def run(quick: bool) -> list[dict]:
