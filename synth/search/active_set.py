@@ -50,7 +50,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
@@ -58,12 +58,15 @@ from synth.design.closed_loop import closed_loop_eigenvalues
 from synth.design.criteria import (
     GAMMA, OSCILLATORY_THRESHOLD, evaluate_admittance, jf_from_response,
 )
-from synth.design.parameterisation import Parameterisation, design_target, hand_start
+from synth.design.parameterisation import (
+    MATCH_FREQUENCY, Parameterisation, design_target, hand_start,
+)
 # _Problem/_slsqp: the design package's J_f epigraph (reused, not rewritten)
 from synth.design.sqp import STABILITY_MARGIN, Z_BOUNDS, _Problem, _slsqp, optimize_network
 from synth.errors import SynthError
 from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.networks import Network
+from synth.search.compiled import fast_target
 
 #: Random candidates screened by J_f per random start kept (as the full SQP does).
 POOL_PER_START = 16
@@ -99,6 +102,16 @@ SAME_POINT_FACTOR = 1.01
 RESONANCE_NUDGE = 0.01
 #: Two starts closer than this factor in every value are the same start.
 DISTINCT_FACTOR = 1.5
+#: Random starts kept (at most; besides the hand start) when the family has parent starts.
+WARM_RANDOM = 2
+#: Stability-stage budget when the family has parent starts.
+WARM_CONSTRAINED = 4
+#: Values screened for a parent start's removed element: its admittance at
+#: MATCH_FREQUENCY is the network's there times 10^d for these d (towards the element's
+#: limit, the last ones being nearly the parent itself) — besides the limit itself.
+WARM_DECADES = (1.0, 0.0, -1.0, -2.0, -3.0)
+#: Screened values kept per parent start, besides the limit.
+WARM_KEEP = 1
 
 
 @dataclass
@@ -302,15 +315,76 @@ def _worst(idx: np.ndarray, key: np.ndarray) -> set[int]:
     return set(idx[np.argsort(key[idx], kind="stable")][:ADD_PER_ROUND].tolist())
 
 
+def parent_starts(target: Parameterisation, fr: FrequencyResponseSet,
+                  warm: Sequence[tuple[str, Mapping[str, float | str]]]
+                  ) -> tuple[list[tuple[str, np.ndarray, float]],
+                             list[tuple[str, np.ndarray, float]]]:
+    """Starts from parent families' optima (see :mod:`synth.search.parents`).
+
+    ``warm``: (parent key, child values) pairs, the one removed element's value being its
+    limit "open" (→ 0) or "short" (→ ∞).  Returns (limits, screened): per parent the
+    child at the limit itself (the removed element at its bound: the parent's design, up
+    to that bound), and the ``WARM_KEEP`` best by J_f of the removed element at the values
+    of ``WARM_DECADES`` (the rest as the parent has it); each (label, z, J_f on all pairs).
+    Entries that do not fit the target (other names, not one removed element) are skipped.
+    """
+    lo, hi = getattr(target, "bounds", Z_BOUNDS)
+    network = getattr(target, "network", None)
+    limits, screened = [], []
+    for key, values in warm:
+        removed = [n for n, v in values.items() if isinstance(v, str)]
+        if network is None or set(values) != set(target.names) or len(removed) != 1:
+            continue
+        j, limit = target.names.index(removed[0]), values[removed[0]]
+        z = np.array([0.0 if isinstance(values[n], str) else math.log(float(values[n]))
+                      for n in target.names])
+        z = np.clip(z, lo, hi)
+        z[j] = lo if limit == "open" else hi
+        # the element's admittance x·ω^p (p = −1, 0, 1 for k, c, b) set to 10^d times
+        # the network's at MATCH_FREQUENCY; d < 0 is towards an open element's limit
+        w = MATCH_FREQUENCY
+        y = abs(target.response(z[None, :], np.array([w]))[0, 0])
+        p = {"k": -1.0, "c": 0.0, "b": 1.0}[network.elements[j].kind.value]
+        sign = 1.0 if limit == "open" else -1.0
+        cands = np.repeat(z[None, :], 1 + len(WARM_DECADES), axis=0)
+        cands[1:, j] = np.clip(math.log(y / w ** p)
+                               + sign * np.log(10.0) * np.array(WARM_DECADES), lo, hi)
+        score = _scores(target, fr, cands)
+        label = f"parent {key} ({removed[0]} {limit})"
+        if math.isfinite(score[0]):
+            limits.append((label + " at its limit", cands[0], float(score[0])))
+        for i in [int(i) + 1 for i in np.argsort(score[1:], kind="stable")][:WARM_KEEP]:
+            if math.isfinite(score[i]):
+                screened.append((f"{label} at 10^{WARM_DECADES[i - 1]:g} of |Y|",
+                                 cands[i], float(score[i])))
+    return limits, screened
+
+
+def _scores(target: Parameterisation, fr: FrequencyResponseSet, cands: np.ndarray
+            ) -> np.ndarray:
+    """J_f of each candidate on all pairs (inf where Y is not finite)."""
+    Y = target.response(cands, fr.omega)
+    ok = np.all(np.isfinite(Y), axis=1)
+    score = np.full(len(cands), np.inf)
+    if ok.any():
+        score[ok] = jf_from_response(Y[ok], fr).J
+    return score
+
+
 def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyResponseSet, *,
-                        criterion: str, seed: int, n_starts: int, max_iter: int
+                        criterion: str, seed: int, n_starts: int, max_iter: int,
+                        warm_starts: Sequence[tuple[str, Mapping[str, float | str]]] = ()
                         ) -> dict[str, Any]:
     """Optimise a network's element values for J_f by constraint generation over trims.
 
     The task contract of :mod:`synth.search.methods`; ``n_starts`` random starts (plus the
-    hand start), ``max_iter`` SLSQP iterations per relaxed solve.  Returns the best stable
-    design found, re-evaluated exactly on the whole grid (``stable=False`` and
-    ``J=inf`` when no start gives a design stable at every trim).
+    hand start), ``max_iter`` SLSQP iterations per relaxed solve.  ``warm_starts``:
+    parent families' optima mapped onto this network (:func:`parent_starts`); with them
+    at most ``WARM_RANDOM`` random starts and ``WARM_CONSTRAINED`` stability stages are
+    spent, and the best stable parent design at its limit is the first "best" (so the
+    result is never worse than it).  Returns the best stable design found, re-evaluated
+    exactly on the whole grid (``stable=False`` and ``J=inf`` when no start gives a
+    design stable at every trim).
     """
     if criterion != "Jf":
         from synth.search.methods import optimize_sqp
@@ -318,13 +392,30 @@ def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyRe
         return optimize_sqp(subject, grid, fr, criterion=criterion, seed=seed,
                             n_starts=n_starts, max_iter=max_iter)
     t_begin = time.perf_counter()
-    target = design_target(subject)
+    exact = design_target(subject)
+    target = fast_target(exact)     # compiled admittance in the loop; exact at the end
     fam = _Family(target, grid, fr, max_iter)
-    starts = screened_starts(target, fr, np.random.default_rng(seed), n_starts)
-    fam.active = set(np.argsort(-fam.jf_per_trim(starts[0][1]), kind="stable")
+    limits, warm = parent_starts(target, fr, list(warm_starts))
+    n_random = min(n_starts, WARM_RANDOM) if limits or warm else n_starts
+    starts = screened_starts(target, fr, np.random.default_rng(seed), n_random)
+    first = min(limits + warm + starts[:1], key=lambda s: s[2])[1]
+    fam.active = set(np.argsort(-fam.jf_per_trim(first), kind="stable")
                      [:INITIAL_ACTIVE].tolist())
     best: tuple[float, np.ndarray] | None = None
     records: list[dict[str, Any]] = []
+    # the parents' designs themselves (at the limit): the best stable one is the first
+    # best; later ones score no better (their score is their exact J_f), so stop there
+    for label, z0, score in sorted(limits, key=lambda s: s[2]):
+        t0 = time.perf_counter()
+        check = fam.check(z0)
+        records.append({"label": label, "start": target.params(z0), "start_J_f": score,
+                        "status": "stable" if check.stable else "unstable", "rounds": 0,
+                        "relaxed_J": None, "J": check.J if check.stable else None,
+                        "stable": check.stable, "params": target.params(z0),
+                        "elapsed_s": time.perf_counter() - t0})
+        if check.stable:
+            best = (check.J, z0)
+            break
 
     def run(label: str, z0: np.ndarray, score: float, constrained: bool) -> dict[str, Any]:
         nonlocal best
@@ -344,6 +435,11 @@ def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyRe
                         "elapsed_s": time.perf_counter() - t0})
         return out
 
+    # the parents' designs moved off the limit: next to a stable design already, so
+    # straight into the stability stage (J_f alone runs from there to |Y| → ∞ and
+    # leaves the parent's basin: p(k,s(c,b)) lost its optimum 24.89 that way)
+    for label, z0, score in sorted(warm, key=lambda s: s[2]):
+        run(label, z0, score, True)
     # pass 1: J_f alone (eigenvalues only in the full checks); unstable optima wait
     deferred = []
     for label, z0, score in starts:
@@ -356,7 +452,8 @@ def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyRe
     # a poor guide: J_f alone drifts towards large |Y|), within budget
     deferred.sort(key=lambda d: d[:2])
     failures = 0
-    for score, _, label, z, z0 in deferred[:MAX_CONSTRAINED]:
+    budget = WARM_CONSTRAINED if limits or warm else MAX_CONSTRAINED
+    for score, _, label, z, z0 in deferred[:budget]:
         if best is None and failures >= MAX_FAILURES:
             break                         # nothing stabilises: a lossless network, typically
         failed = run(label, z, score, True)["status"].startswith("unstable")
@@ -366,11 +463,11 @@ def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyRe
             failed = run(label + " from its start", z0, score, True)["status"].startswith(
                 "unstable")
         failures += failed
-    return _result(fam, best, records, time.perf_counter() - t_begin)
+    return _result(fam, exact, best, records, time.perf_counter() - t_begin)
 
 
-def _result(fam: _Family, best: tuple[float, np.ndarray] | None, records: list[dict],
-            elapsed: float) -> dict[str, Any]:
+def _result(fam: _Family, exact: Parameterisation, best: tuple[float, np.ndarray] | None,
+            records: list[dict], elapsed: float) -> dict[str, Any]:
     """The search outcome of the best design, its J and stability re-evaluated exactly."""
     from synth.search.methods import outcome_from_result
 
@@ -381,7 +478,7 @@ def _result(fam: _Family, best: tuple[float, np.ndarray] | None, records: list[d
              "params": fam.target.params(z) if z is not None else {}, "worst": {}}
         return outcome_from_result(d | detail, method="sqp-active-set")
     z = best[1]
-    num, den = fam.target.admittance(z)
+    num, den = exact.admittance(z)              # the network's own polynomial arithmetic
     Y = fam.target.response(z[None, :], fam.fr.omega)[0]
     ev = evaluate_admittance(num, den, Y, fam.grid, fam.fr, "Jf")
     if not ev.stable or not math.isfinite(ev.J):            # the exact verdict decides

@@ -31,7 +31,7 @@ import sys
 import time
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
-from typing import Any, Iterable, Protocol, Sequence
+from typing import Any, Iterable, Iterator, Mapping, Protocol, Sequence
 
 from tqdm import tqdm
 
@@ -40,6 +40,7 @@ from synth.errors import SynthError
 from synth.lti import FrequencyResponseSet, ModelGrid, version_key
 from synth.networks import NAMED_NETWORKS, Network, parse
 from synth.search.engines import make_engine
+from synth.search.parents import reductions
 from synth.search.methods import (
     METHODS, ORDER_OPTIMIZER, REFERENCE_TARGETS, SC5_OPTIMIZER, method_path, order_target,
 )
@@ -48,6 +49,9 @@ from synth.search.store import ResultRecord, ResultStore, Scope
 from synth.search.tasks import NO_NETWORK, Task, TaskConfig, task_seed
 
 CRITERIA = ("Jf", "Jt")
+#: Part of the result settings when families start from their parents (a changed
+#: parent rule or optimiser budget must not reuse results made under the old one).
+PARENT_STARTS_VERSION = "parents-1"
 
 
 class SearchError(SynthError, ValueError):
@@ -84,6 +88,7 @@ class SearchSpec:
     references: bool = True
     optimizer: str | None = None
     order_curve: int | None = None
+    parent_starts: bool = True
 
     def __post_init__(self) -> None:
         if self.max_elements < 1:
@@ -110,6 +115,13 @@ class SearchSpec:
         return range(1, top + 1)
 
     @property
+    def uses_parent_starts(self) -> bool:
+        """Whether families start from their parents' stored optima: J_f with the
+        built-in active-set optimiser (the one that takes ``warm_starts``)."""
+        return (self.parent_starts and self.optimizer is None and self.method == "sqp"
+                and self.criterion == "Jf")
+
+    @property
     def optimizer_path(self) -> str:
         """Import path of the optimiser: ``optimizer`` if given, else the method's."""
         return self.optimizer or method_path(self.method)
@@ -119,7 +131,8 @@ class SearchSpec:
         return {"synth_version": __version__, "method": self.method,
                 "optimizer": self.optimizer_path,
                 "n_starts": self.n_starts, "max_iter": self.max_iter, "seed": self.seed,
-                "frequencies": frequency_key(fr), "n_frequencies": int(len(fr.omega))}
+                "frequencies": frequency_key(fr), "n_frequencies": int(len(fr.omega)),
+                "parent_starts": PARENT_STARTS_VERSION if self.uses_parent_starts else None}
 
 
 @dataclass
@@ -295,13 +308,15 @@ def run_search(spec: SearchSpec, grid: ModelGrid, store_path: str | Path, *,
             plan = refs + plan
         done = store.done_keys(scope)
         pending = [t for t in plan if t.key not in done]
+        waves = (_size_waves(pending, store, scope, {t.key for t in plan})
+                 if spec.uses_parent_starts else iter([pending]))
         with make_engine(engine, jobs=jobs, scheduler=scheduler) as eng:
             summary = SearchSummary(store=str(store_path), scope=scope, engine=eng.name,
                                     workers=eng.workers, planned=len(plan),
                                     already_done=len(plan) - len(pending))
             run_id = store.begin_run(scope, settings | {"engine": eng.name})
             try:
-                _execute(eng, pending, config, store, scope, run_id, summary, progress)
+                _execute(eng, waves, config, store, scope, run_id, summary, progress)
             except BaseException:
                 store.finish_run(run_id, "failed")
                 raise
@@ -325,7 +340,9 @@ def _plan(spec: SearchSpec, store: ResultStore, families: Iterable[FamilyLike] |
     found = tqdm(enumerate_families(spec), desc="enumerating families", unit="family",
                  file=sys.stderr, disable=not progress, leave=False)
     tasks = search_tasks(spec, found)
-    store.save_plan(key, [asdict(t) for t in tasks])
+    # warm starts are filled in at run time from the store, never saved with the plan
+    store.save_plan(key, [{k: v for k, v in asdict(t).items() if k != "warm"}
+                          for t in tasks])
     return tasks
 
 
@@ -339,22 +356,67 @@ def enumerator_fingerprint() -> str:
     return version_key(*[hashlib.sha256(p.read_bytes()).hexdigest() for p in files])
 
 
-def _execute(eng, pending: Sequence[Task], config: TaskConfig, store: ResultStore,
+def _size_waves(pending: Sequence[Task], store: ResultStore, scope: Scope,
+                planned: set[str]) -> Iterator[list[Task]]:
+    """``pending`` in waves of one element count, smallest first, each task given the
+    stored optima of its parent families (:func:`parent_warm_starts`).
+
+    A wave is made only when the previous one is stored (this is a generator consumed by
+    :func:`_execute`), so every parent is done before its children start, whatever the
+    engine: the warm starts, hence the results, are the same on every engine and on a
+    resumed run.  The cost is idle workers at the end of each wave (one per size)."""
+    by_size: dict[int, list[Task]] = {}
+    for task in pending:
+        by_size.setdefault(task.order[0], []).append(task)
+    for size in sorted(by_size):
+        if size < 2:
+            yield by_size[size]
+            continue
+        stored = {r.family_key: r for r in store.results(scope, role=None)
+                  if r.status == "ok" and r.family_key in planned and r.role == "search"}
+        yield [replace(t, warm=parent_warm_starts(t, stored)) for t in by_size[size]]
+
+
+def parent_warm_starts(task: Task, stored: Mapping[str, ResultRecord]) -> tuple:
+    """The ``Task.warm`` of ``task``: for each reduction of its network
+    (:func:`synth.search.parents.reductions`) whose family has a stored result of
+    matching topology, that optimum mapped onto ``task``'s elements (duplicates once)."""
+    from topologies import canonical_key
+
+    if task.role != "search" or task.network == NO_NETWORK or task.network.startswith("{"):
+        return ()
+    out: list = []
+    for red in reductions(parse(task.network)):
+        record = stored.get(canonical_key(red.network))
+        if record is None:
+            continue
+        values = red.child_values(record.params, parse(record.network))
+        if values is None:
+            continue
+        item = (record.family_key, tuple(sorted(values.items())))
+        if item not in out:
+            out.append(item)
+    return tuple(out)
+
+
+def _execute(eng, waves: Iterable[Sequence[Task]], config: TaskConfig, store: ResultStore,
              scope: Scope, run_id: int, summary: SearchSummary, progress: bool) -> None:
-    """Run ``pending`` on ``eng``, storing each record as it arrives."""
+    """Run each wave of tasks on ``eng`` in turn, storing each record as it arrives."""
     started = time.perf_counter()
     bar = tqdm(total=summary.planned, initial=summary.already_done, unit="topology",
                desc="search", file=sys.stderr, disable=not progress, dynamic_ncols=True,
                smoothing=0.1)
     best = None
     try:
-        for record in eng.map_unordered(pending, config):
-            store.put(scope, record, run_id)
-            _count(summary, record)
-            if record.role == "search" and record.J is not None and record.status == "ok":
-                best = record.J if best is None else min(best, record.J)
-                bar.set_postfix(best_J=f"{best:.4g}", refresh=False)
-            bar.update(1)
+        for wave in waves:
+            for record in eng.map_unordered(wave, config):
+                store.put(scope, record, run_id)
+                _count(summary, record)
+                if (record.role == "search" and record.J is not None
+                        and record.status == "ok"):
+                    best = record.J if best is None else min(best, record.J)
+                    bar.set_postfix(best_J=f"{best:.4g}", refresh=False)
+                bar.update(1)
     except KeyboardInterrupt:
         summary.interrupted = True
         eng.abandon()

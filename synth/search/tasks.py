@@ -55,6 +55,10 @@ class Task:
     seed: int = 0
     target: str | None = None
     optimizer: str | None = None
+    #: Parent families' optima mapped onto this network (:mod:`synth.search.parents`):
+    #: ``((parent key, ((element, value or "open"/"short"), ...)), ...)``, given to the
+    #: optimiser as ``warm_starts`` (the runner fills it in from the store; empty: none).
+    warm: tuple = ()
 
     @property
     def order(self) -> tuple:
@@ -104,10 +108,13 @@ def run_task(task: Task, config: TaskConfig) -> ResultRecord:
     grid, fr = cached_plant(config.plant_path)
     network = None if task.network == NO_NETWORK else parse(task.network)
     optimize = resolve_optimizer(task.optimizer or config.optimizer)
+    extra = dict(config.extra)
+    if task.warm:
+        extra["warm_starts"] = [(key, dict(values)) for key, values in task.warm]
     try:
         outcome = optimize(task.target or network, grid, fr, criterion=config.criterion,
                            seed=task.seed, n_starts=config.n_starts, max_iter=config.max_iter,
-                           **dict(config.extra))
+                           **extra)
         fields = _checked_outcome(outcome, None if network is None else network.element_names)
     except (SynthError, np.linalg.LinAlgError) as exc:
         fields = {"status": "failed", "J": None, "params": {}, "worst": {},
