@@ -161,14 +161,82 @@ def write_report(ctx: PaperContext, command: str, progress: bool = True) -> Pape
     ctx.results["errors"] = errors
     parts = [header(ctx, command), "## Contents", ""]
     parts += [f"{i}. [{t}](#{_anchor(t)})" for i, (_, t, _) in enumerate(bodies, 1)]
-    parts.append("")
+    parts += [f"{len(bodies) + 1}. [How this was made](#how-this-was-made)", ""]
     for _, title, body in bodies:
         parts += [f"## {title}", "", body.rstrip(), ""]
-    parts += ["## Run times", "", ctx.table(timing_table(times, titles, load_start), "timings")]
+    parts += ["## How this was made", "", how_made(ctx, command, times, titles, load_start)]
     (ctx.out / "report.md").write_text("\n".join(parts) + "\n")
     (ctx.out / "results.json").write_text(json.dumps(json_safe(ctx.results), indent=1) + "\n")
     return PaperResult(ctx.out, times.wall, errors, time.perf_counter() - t0, times.cpu,
                        {"start": load_start, **times.load})
+
+
+#: What each setting of :class:`~synth.paper.settings.PaperSettings` means, for the report.
+SETTING_WORDS = {
+    "sqp_random_starts": "SQP random starts per network and criterion (besides the hand start)",
+    "sqp_max_iter": "SQP iterations per start (also the search's)",
+    "convex_restarts": "generated convex starts beyond the damper start (order-n curve)",
+    "orders": "McMillan degrees n of the order-n curve",
+    "search_max_elements": "topology search: largest element count",
+    "search_starts": "topology search: random starts per family (besides its generic start)",
+    "range_rtol": "Table 5 boundaries: relative tolerance",
+    "search_jobs": "topology search: worker processes",
+    "dpi": "PNG resolution (dots per inch)",
+    "seed": "random seed",
+}
+
+
+def modes_table(current: str, jobs: int) -> Table:
+    """Every setting of every mode side by side (from :func:`settings_for`), so a report
+    states what its own mode did and what the others do."""
+    from synth.paper.settings import MODES, settings_for
+
+    modes = {m: settings_for(m).to_dict() for m in MODES}
+    rows = [[SETTING_WORDS.get(k, k)] + [", ".join(map(str, modes[m][k]))
+                                          if isinstance(modes[m][k], list) else modes[m][k]
+                                          for m in MODES] for k in modes[MODES[0]]
+            if k not in ("mode", "search_jobs")]
+    return Table("modes", "Work per mode (synth.paper.settings)",
+                 ["setting"] + [f"{m} (this run)" if m == current else m for m in MODES], rows,
+                 note="Besides: Table 5 for the J_f and J_t optima in full mode (J_f only "
+                      "otherwise); realisation by method auto (with the catalogue search) in "
+                      "full mode, the constructive methods otherwise. Search worker processes: "
+                      f"--jobs (this run: {fmt(jobs)}).")
+
+
+def code_version() -> str:
+    """The git commit of the code that ran (with "+changes" for a modified tree), or
+    "unknown" outside a git checkout."""
+    import subprocess
+
+    here = Path(__file__).resolve().parent
+    try:
+        head = subprocess.run(["git", "-C", str(here), "rev-parse", "--short", "HEAD"],
+                              capture_output=True, text=True, timeout=10, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--", "."],
+                               capture_output=True, text=True, timeout=10).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return head + ("+changes" if dirty else "") if head else "unknown"
+
+
+def how_made(ctx: PaperContext, command: str, times: SectionTimes, titles: dict[str, str],
+             load_start: float) -> str:
+    """The "How this was made" section: command, code version, machine, load, the work
+    per mode and the time of every section."""
+    info = ctx.results["how_made"] = {
+        "command": command, "code": code_version(), "cpu_count": os.cpu_count(),
+        "python": sys.version.split()[0], "load_start": load_start,
+        "load_max": max(times.load.values(), default=load_start),
+        "total_wall_s": sum(times.wall.values()), "total_cpu_s": sum(times.cpu.values())}
+    text = (f"`{command}` ran the code at `{info['code']}` with Python {info['python']} on "
+            f"{fmt(info['cpu_count'])} CPU(s) in {fmt(info['total_wall_s'])} s wall time and "
+            f"{fmt(info['total_cpu_s'])} s CPU time; the machine's 1-minute load average was "
+            f"{fmt(load_start)} at the start and at most {fmt(info['load_max'])} at the end of "
+            f"a section (above {fmt(info['cpu_count'])}, other work shared the CPUs and the "
+            "wall times are inflated).\n")
+    return "\n".join([text, ctx.table(modes_table(ctx.settings.mode, ctx.settings.search_jobs), "how_made"),
+                      ctx.table(timing_table(times, titles, load_start), "timings")])
 
 
 def _anchor(title: str) -> str:

@@ -35,7 +35,7 @@ def test_every_section_runs_and_is_timed(paper):
     assert result.errors == {}
     assert list(result.seconds) == list(PLAN)
     assert set(results["timings_s"]) == set(PLAN)
-    assert report.count("\n## ") == len(PLAN) + 2          # contents + sections + run times
+    assert report.count("\n## ") == len(PLAN) + 2          # contents + sections + how made
 
 
 def test_expected_figures_and_tables_exist(paper):
@@ -213,6 +213,10 @@ def test_run_times_state_cpu_and_load(paper):
     timings = results["tables"]["timings"]
     assert timings["columns"][1:] == ["wall time (s)", "CPU time (s)", "load average at the end"]
     assert timings["rows"][-1][2] == pytest.approx(results["total_cpu_s"])
+    made = report[report.index("## How this was made"):]
+    assert results["how_made"]["command"] in made and "Work per mode" in made
+    modes = results["tables"]["modes"]
+    assert modes["columns"] == ["setting", "full", "quick", "tiny (this run)"]
 
 
 def test_convex_section_runs_no_second_sqp(paper, monkeypatch, tmp_path):
