@@ -30,7 +30,8 @@ from synth.design.convex.iterative import (
 from synth.design.convex.kyp import min_real_part_kyp, pr_constraints_kyp
 from synth.design.convex.sos import min_real_part_sos, pr_constraints_sos
 from synth.design.convex.starts import (
-    SIZES, StabilityScreen, Start, as_admittance, embed, network_starts, pick_starts, random_pr_starts,
+    SIZES, StabilityScreen, Start, as_admittance, embed, network_starts, pick_starts,
+    polish_network_starts, random_pr_starts,
 )
 from synth.design.criteria import (
     GAMMA, evaluate_admittance, jf_from_response, normalise_criterion, stability,
@@ -235,7 +236,7 @@ def optimize_convex(network: Any = None, grid: ModelGrid | None = None,
     family = family_for(network, order)
     settings = settings or ConvexSettings()
     if restarts is None:
-        restarts = 17 if family.fixed_structure else 5
+        restarts = 17 if family.fixed_structure else 2
     if family.fixed_structure:
         settings = replace(settings, keep=max(settings.keep, 2))
     sqp_info, sqp_starts = sqp_warm_start(family, grid, fr, sqp, gamma, road)
@@ -327,21 +328,30 @@ def generated_starts(family: Family, grid: ModelGrid, fr: FrequencyResponseSet, 
     # without a stabilising damper stabilising starts are rare: spread the size as well,
     # draw more random ones and check every candidate (eigenvalues) until enough are found
     if scan.stable:
-        cands += network_starts(family.degree, c, prob.omega_s, sizes=SIZES)
+        nets = network_starts(family.degree, c, prob.omega_s, sizes=SIZES)
     else:                     # the least unstable damper sets the size; a finer grid
-        cands += network_starts(family.degree, c, prob.omega_s,
-                                corners=np.geomspace(0.05, 2.0, 9),
-                                sizes=np.geomspace(0.5, 2.0, 5))
+        nets = network_starts(family.degree, c, prob.omega_s,
+                              corners=np.geomspace(0.05, 2.0, 9),
+                              sizes=np.geomspace(0.5, 2.0, 5))
+    # the small networks' own optima first (they reach the basins next to the boundary
+    # structures; see polish_network_starts), then diverse screened candidates
+    polished, plog = polish_network_starts(grid, fr, nets, restarts + 1, family.degree,
+                                           prob.omega_s, gamma, road,
+                                           networks=max(3, restarts + 1))
+    cands += nets
     cands += [Start(*embed(n, d, family.degree, prob.omega_s, False), f"notch {i}", "notch")
               for i, (n, d) in enumerate(family.spread_members(c, prob.omega_s))]
     cands += random_pr_starts(family.degree, c, prob.omega_s, 24 if scan.stable else 96, seed)
-    picked, log = pick_starts(grid, fr, cands, restarts + 1, gamma, road,
+    left = [s for s in cands if s.group not in {p.group for p in polished}]
+    picked, log = pick_starts(grid, fr, left, restarts + 1 - len(polished), gamma, road,
                               exhaustive=not scan.stable)
+    picked = polished + picked
     if scan.stable and not any(p.group == "damper" for p in picked):
         picked = picked[:restarts] + [cands[0]]        # keep the damper: the safe start
-    words += (f", {log['candidates']} network/random PR candidates in {log['groups']} "
-              f"groups ({log['checked']} checked by eigenvalues, {log['admissible']} "
-              "admissible)")
+    words += (f", {plog['networks']} small networks' element values optimised "
+              f"({plog['admissible']} stabilising), {log['candidates']} network/random PR "
+              f"candidates in {log['groups']} groups ({log['checked']} checked by "
+              f"eigenvalues, {log['admissible']} admissible)")
     return [(p.num, p.den) for p in picked], words
 
 

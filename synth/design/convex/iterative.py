@@ -63,6 +63,7 @@ from __future__ import annotations
 import time
 import warnings
 from dataclasses import dataclass, field
+from typing import Any
 
 import cvxpy as cp
 import numpy as np
@@ -89,7 +90,14 @@ class ConvexSettings:
     ``steps``: "joint" or "alternate" (see the module docstring).  ``stability_margin`` ε:
     Re(ψ/ψ_k) ≥ ε and Re(D/D_k) ≥ ε on the stability grid (dimensionless; a guard against
     grazing the axis, not a robustness margin).  ``stability_band``: (ω_min, ω_max, count)
-    of the log-spaced stability grid in rad/s, wide around every mode of a motorcycle.
+    of the log-spaced stability grid in rad/s, wide around every oscillatory mode of a
+    motorcycle.  It starts at 0.7 rad/s, below the 1 rad/s under which modes are exempt
+    from the stability criterion (:data:`synth.design.criteria.OSCILLATORY_THRESHOLD`):
+    an admittance with a pole at s = 0 (a parallel spring, d₀ = 0 — SQP's SC-5 optimum
+    on the shipped plant) puts a closed-loop root at the origin, so ψ_k ≈ 0 on the lowest
+    frequencies and their rows Re(ψ/ψ_k) ≥ ε freeze d₀ (on that start, from 0.3 rad/s:
+    33 steps to J_f 24.086; from 0.7 rad/s: 14 steps to 24.090); the rows protect no mode
+    the criterion counts there, and every iterate is checked by eigenvalues anyway.
     ``trust_radius`` ρ: initial ‖Δx‖_∞/‖x_k‖_∞.  Multi-start (see
     :func:`synth.design.convex.optimize_convex`): every start runs ``screen_steps`` steps,
     the ``keep`` best continue to convergence.  ``feasibility_tol``: violation of a
@@ -103,7 +111,7 @@ class ConvexSettings:
     patience: int = 3
     time_limit: float = 120.0
     stability_margin: float = 0.02
-    stability_band: tuple[float, float, int] = (0.3, 300.0, 300)
+    stability_band: tuple[float, float, int] = (0.7, 300.0, 300)
     trust_radius: float = 0.5
     max_trust_radius: float = 4.0
     min_trust_radius: float = 1e-5
@@ -181,6 +189,7 @@ class Problem:
     stab: Samples
     omega_s: float
     size: int
+    screen: Any = None      # StabilityScreen of the grid (eigenvalue pre-check, see below)
 
     def ratios(self, n: np.ndarray, d: np.ndarray) -> np.ndarray:
         """The J_f terms W|D|/|ψ| (n_models, n_freq); inf where ψ = 0."""
@@ -209,8 +218,10 @@ def problem_for(grid: ModelGrid, fr: FrequencyResponseSet, family: Family,
     lo, hi, count = settings.stability_band
     om = np.unique(np.concatenate([np.geomspace(lo, hi, int(count)), fr.omega]))
     Gs = grid.frequency_response(om, output=0)[..., 0]
+    from synth.design.convex.starts import StabilityScreen
     return Problem(perf=samples(fr.G, fr.omega, np.maximum(np.abs(P), gamma)),
-                   stab=samples(Gs, om, np.ones(Gs.shape)), omega_s=omega_s, size=m)
+                   stab=samples(Gs, om, np.ones(Gs.shape)), omega_s=omega_s, size=m,
+                   screen=StabilityScreen(grid))
 
 
 def _scale(p: np.ndarray, omega_s: float) -> np.ndarray:
@@ -598,7 +609,13 @@ def _line_search(grid: ModelGrid, prob: Problem, lin: Linearisation, sol: tuple 
 
 def _admissible(grid: ModelGrid, prob: Problem, n: np.ndarray, d: np.ndarray
                 ) -> tuple[bool, str]:
-    """Non-negative coefficients, PR (exact test) and stable (eigenvalues)."""
+    """Non-negative coefficients, PR (exact test) and stable (eigenvalues).
+
+    Eigenvalues are computed first on the sentinel trims of ``prob.screen`` (a fraction
+    of the grid; any instability there is final) and then on the whole grid, whose
+    verdict alone admits a design; a trim that fails the whole-grid check becomes a
+    sentinel, so later unstable trial points are rejected at the small cost.
+    """
     num, den = _unscale(n, prob.omega_s), _unscale(d, prob.omega_s)
     if np.any(n < -1e-12 * np.abs(n).max()) or np.any(d < -1e-12 * np.abs(d).max()):
         return False, "negative coefficient"
@@ -606,7 +623,17 @@ def _admissible(grid: ModelGrid, prob: Problem, n: np.ndarray, d: np.ndarray
     pr = is_positive_real(num, den)
     if not pr.positive_real:
         return False, f"not positive-real ({pr.reason})"
-    st = stability(grid, num, den)
+    screen = prob.screen if prob.screen is not None and prob.screen.grid is grid else None
+    st = None
+    if screen is not None and screen.small is not None:
+        screen.pre += 1
+        st = stability(screen.small, num, den)
+    if st is None or st.stable:
+        st = stability(grid, num, den)
+        if screen is not None:
+            screen.full += 1
+            if not st.stable:
+                screen.add(st.model_index)
     if not st.stable:
         return False, (f"unstable mode {st.eigenvalue:.4g} at roll {st.roll_deg} deg, "
                        f"speed {st.speed} m/s")

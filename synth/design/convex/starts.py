@@ -28,6 +28,7 @@ expensive part, ~0.1 s per design on the 560-trim plant) are computed only until
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import product
 from typing import Sequence
 
 import numpy as np
@@ -38,7 +39,7 @@ from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.pr import is_positive_real
 
 __all__ = ["Start", "StabilityScreen", "SMALL_NETWORKS", "CORNERS", "SIZES", "network_starts", "random_pr_starts", "embed",
-           "pick_starts", "as_admittance"]
+           "pick_starts", "polish_network_starts", "as_admittance"]
 
 #: Passive networks of 2–3 elements with at least one damper (lossless ones cannot
 #: stabilise anything; the lone damper is the damper start), up to relabelling.  Their
@@ -65,6 +66,8 @@ class Start:
     den: np.ndarray
     group: str
     label: str
+    network: str | None = None               # for network starts: the network ...
+    values: tuple[float, ...] | None = None  # ... and its values, in element order
 
 
 def as_admittance(start: object) -> tuple[np.ndarray, np.ndarray]:
@@ -132,8 +135,6 @@ def network_starts(degree: int, scale: float, omega_s: float,
     (a screened optimum of the network).  Networks of McMillan degree above ``degree`` are
     skipped.  Each is zero-padded (its boundary structure is kept).
     """
-    from itertools import product
-
     from synth.networks import parse
     if not scale > 0 or not omega_s > 0:
         raise ParameterError("network starts need a positive damper scale and frequency")
@@ -141,21 +142,78 @@ def network_starts(degree: int, scale: float, omega_s: float,
     for text in networks:
         net = parse(text)
         reactive = sorted({e[0] for e in net.element_names if e[0] in "kb"})
+        rows, labels = [], []
         for size, *spots in product(sizes, *[corners] * len(reactive)):
             c = scale * size
             w = {kind: a * omega_s for kind, a in zip(reactive, spots)}
-            values = {}
-            for name in net.element_names:
-                mult = 4.0 if name[1:] == "2" else 1.0
-                values[name] = mult * {"c": c, "k": c * w.get("k", 1.0),
-                                       "b": c / w.get("b", 1.0)}[name[0]]
-            num, den = net.admittance(values)
-            if mcmillan_degree(num, den) > degree:
-                continue
-            n, d = embed(num, den, degree, omega_s, padded=False)
+            rows.append([(4.0 if name[1:] == "2" else 1.0)
+                         * {"c": c, "k": c * w.get("k", 1.0), "b": c / w.get("b", 1.0)}[name[0]]
+                         for name in net.element_names])
             where = ", ".join(f"{kind} corner {a:g}·ω_s" for kind, a in zip(reactive, spots))
-            out.append(Start(n, d, text, f"{text} (c = {c:.4g}{', ' if where else ''}{where})"))
+            labels.append(f"{text} (c = {c:.4g}{', ' if where else ''}{where})")
+        vals = np.array(rows)
+        nums, dens = batched_admittance(net, vals)
+        if mcmillan_degree(nums[0], dens[0]) > degree:     # the same for every member
+            continue
+        for num, den, label, v in zip(nums, dens, labels, vals):
+            n, d = embed(num, den, degree, omega_s, padded=False)
+            out.append(Start(n, d, text, label, text, tuple(float(x) for x in v)))
     return out
+
+
+def batched_admittance(net, vals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(num, den) of a series-parallel network for every row of ``vals`` (n_vec, n_elem;
+    element values in ``net.element_names`` order), rows highest power first, den monic.
+
+    The same polynomial algebra as :meth:`synth.networks.Network.admittance` (common powers
+    of s cancelled), on whole batches: for positive values which coefficients vanish
+    depends on the structure only, so the cancellation is decided on all rows at once.
+    """
+    from synth.networks import tree as T
+    index = {name: i for i, name in enumerate(net.element_names)}
+    count = vals.shape[0]
+
+    def mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        out = np.zeros((count, a.shape[1] + b.shape[1] - 1))
+        for i in range(a.shape[1]):
+            out[:, i:i + b.shape[1]] += a[:, i:i + 1] * b
+        return out
+
+    def add(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        width = max(a.shape[1], b.shape[1])
+        return (np.pad(a, ((0, 0), (width - a.shape[1], 0)))
+                + np.pad(b, ((0, 0), (width - b.shape[1], 0))))
+
+    def strip_s(num: np.ndarray, den: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        def zeros(p: np.ndarray) -> int:
+            nz = np.flatnonzero(np.any(p != 0, axis=0))
+            return p.shape[1] if nz.size == 0 else p.shape[1] - 1 - nz[-1]
+        m = min(zeros(num), zeros(den))
+        return (num[:, :num.shape[1] - m], den[:, :den.shape[1] - m]) if m else (num, den)
+
+    def parallel(parts):
+        num, den = parts[0]
+        for n2, d2 in parts[1:]:
+            num, den = strip_s(add(mul(num, d2), mul(n2, den)), mul(den, d2))
+        return num, den
+
+    def rec(node):
+        if isinstance(node, T.Element):
+            n1, d1 = node.kind.admittance_poly(1.0)
+            return (vals[:, index[node.name], None] * n1[None, :],
+                    np.broadcast_to(d1, (count, d1.size)).copy())
+        parts = [rec(c) for c in node.children]
+        if isinstance(node, T.Parallel):
+            return parallel(parts)
+        den, num = parallel([(d, n) for n, d in parts])        # series: add impedances
+        return num, den
+
+    num, den = rec(net.root)
+    lead = np.flatnonzero(np.any(den != 0, axis=0))[0]
+    nlead = np.flatnonzero(np.any(num != 0, axis=0))
+    num = num[:, nlead[0]:] if nlead.size else num[:, -1:]
+    den = den[:, lead:]
+    return num / den[:, :1], den / den[:, :1]
 
 
 def _term(kind: str, rng: np.random.Generator, scale: float, omega_s: float
@@ -219,8 +277,25 @@ class StabilityScreen:
     def __init__(self, grid: ModelGrid, sentinels: int = 40):
         self.grid = grid
         idx = np.unique(np.round(np.linspace(0, len(grid) - 1, min(sentinels, len(grid)))))
-        self.small = grid.subset(idx.astype(int)) if idx.size < len(grid) else None
+        self.index = idx.astype(int)
+        self.small = grid.subset(self.index) if idx.size < len(grid) else None
         self.full = self.pre = 0
+
+    @property
+    def size(self) -> int:
+        """Number of sentinel trims (the whole grid if there is no pre-check)."""
+        return len(self.grid) if self.small is None else int(self.index.size)
+
+    def add(self, model: int) -> None:
+        """Make trim ``model`` a sentinel (one that an unstable design failed on)."""
+        if self.small is not None and model not in self.index:
+            self.index = np.append(self.index, int(model))
+            self.small = self.grid.subset(self.index)
+
+    def full_check(self, num: np.ndarray, den: np.ndarray):
+        """Stability on the whole grid (a :class:`~synth.design.criteria.StabilityResult`)."""
+        self.full += 1
+        return stability(self.grid, num, den)
 
     def stable(self, num: np.ndarray, den: np.ndarray) -> bool:
         if self.small is not None:
@@ -290,3 +365,170 @@ def pick_starts(grid: ModelGrid, fr: FrequencyResponseSet, candidates: Sequence[
             break
     log["eigenvalue_checks"] = {"pre": screen.pre, "full": screen.full}
     return chosen, log
+
+
+def polish_network_starts(grid: ModelGrid, fr: FrequencyResponseSet,
+                          candidates: Sequence[Start], count: int, degree: int,
+                          omega_s: float, gamma: float = GAMMA, road: str = "wheelbase",
+                          networks: int = 6, iterations: int = 30, first_step: float = 4.0,
+                          min_step: float = 1.03, tries: int = 2, rounds: int = 4
+                          ) -> tuple[list[Start], dict]:
+    """Up to ``count`` stabilising optima of small networks' element values, best first.
+
+    Why this reaches good basins.  The iterative convex method is local, and the optima
+    of the PR family often lie next to a boundary structure (a pole at the origin, a
+    zero at infinity …) that only some small networks carry.  The best member of a
+    network on the coarse value grid of :func:`network_starts` is still far from that
+    network's own optimum, and a convex run from it ends in whichever basin is nearest
+    (on the shipped plant: a biquadratic with no s² term, J_f 25.7, where the SQP SC-5 —
+    the optimum of p(k,s(c,b)) — is at 24.9).  Optimising each network's 1–3 element
+    values first is cheap, because J_f of many admittances is one batched call: a
+    compass search on the logarithms of the element values (each value ×/÷ h; h halved
+    when no move improves, from ``first_step`` down to ``min_step``; at most
+    ``iterations`` rounds), all networks in the same batched call.  J_f does not see
+    stability, so a move is accepted only if the design is also stable on the
+    :class:`StabilityScreen` sentinel trims (the best ``tries`` improving moves are
+    checked, in order of J_f); the end point is checked on the whole grid, and if it
+    fails, the trim it fails on joins the sentinels (stability by constraint generation
+    over the trims) and the search goes on from the last point of its path that passes
+    (bisection), for at most ``rounds`` rounds.  Nothing
+    is tuned to a plant: the grid is set by the damper size and the design band, the
+    search by the data.
+
+    ``candidates``: network starts (``network`` and ``values`` set); the ``networks``
+    networks whose best member passing the sentinel check (of their 12 best by J_f) has the
+    lowest J_f are searched from that member.  Returns (starts, log) with log {"networks", "evaluations",
+    "eigenvalue_checks" {"pre", "full"}, "admissible"}; labels give the polished J_f.
+    """
+    from synth.networks import parse
+    log: dict = {"networks": 0, "evaluations": 0, "admissible": 0}
+    with_values = [c for c in candidates if c.network is not None and c.values is not None]
+    if not with_values or count <= 0:
+        return [], log
+    nets = {c.network: parse(c.network) for c in with_values}
+    screen = StabilityScreen(grid)
+
+    def batched_J(pairs: list[tuple[str, np.ndarray]]) -> np.ndarray:
+        log["evaluations"] += len(pairs)
+        Y = np.concatenate([nets[name].frequency_response(np.exp(x)[None, :], fr.omega)
+                            for name, x in pairs])
+        ok = np.all(np.isfinite(Y), axis=1)
+        J = np.full(len(pairs), np.inf)
+        if ok.any():
+            J[ok] = np.atleast_1d(jf_from_response(Y[ok], fr, gamma, road).J)
+        return J
+
+    def sentinel_stable(name: str, x: np.ndarray) -> bool:
+        num, den = nets[name].admittance(dict(zip(nets[name].element_names, np.exp(x))))
+        if screen.small is None:
+            return screen.stable(num, den)
+        screen.pre += 1
+        return bool(stability(screen.small, num, den).stable)
+
+    coarse = batched_J([(c.network, np.log(c.values)) for c in with_values])
+    members: dict[str, list[int]] = {}
+    for i in np.argsort(coarse, kind="stable"):
+        if np.isfinite(coarse[i]):
+            members.setdefault(with_values[int(i)].network, []).append(int(i))
+    x: dict[str, np.ndarray] = {}
+    start_J: dict[str, float] = {}
+    for name, idx in members.items():    # each network's best member stable on sentinels
+        for i in idx[:12]:               # as pick_starts: 12 members per network
+            xi = np.log(np.asarray(with_values[i].values, float))
+            if sentinel_stable(name, xi):
+                x[name], start_J[name] = xi, float(coarse[i])
+                break
+    x = {k: x[k] for k in sorted(x, key=lambda k: start_J[k])[:max(networks, count)]}
+    names = list(x)
+    log["networks"] = len(names)
+    if not names:
+        return [], log
+    J = dict(zip(names, batched_J([(k, x[k]) for k in names])))
+    h = {k: np.log(first_step) for k in names}
+    paths = {k: [x[k].copy()] for k in names}
+    final: dict[str, np.ndarray] = {}
+    for _ in range(rounds):
+        _search(names, x, J, h, paths, batched_J, sentinel_stable, iterations, min_step,
+                tries)
+        for k in [k for k in names if h[k] != 0.0]:
+            point, bad = _last_stable(nets[k], paths[k], screen)   # the whole grid decides
+            if bad is not None:
+                screen.add(bad)         # a trim that failed joins the sentinels
+            if point is not None:
+                final[k] = point
+            if point is None or bad is None:
+                h[k] = 0.0              # done: a stable end point, or no stable start
+            else:                       # search on from the last stable point
+                x[k], paths[k] = point, [point]
+                J[k] = float(batched_J([(k, point)])[0])
+                h[k] = np.log(first_step) / 4
+        if all(v == 0.0 for v in h.values()):
+            break
+    chosen: list[Start] = []
+    Jf = dict(zip(final, batched_J(list(final.items())))) if final else {}
+    for k in sorted(final, key=lambda k: Jf[k]):
+        values = dict(zip(nets[k].element_names, np.exp(final[k])))
+        num, den = nets[k].admittance(values)
+        n, d = embed(num, den, degree, omega_s, padded=False)
+        chosen.append(Start(n, d, k, f"{k} polished (J_f = {Jf[k]:.5g})", k,
+                            tuple(float(v) for v in np.exp(final[k]))))
+        log["admissible"] += 1
+        if len(chosen) >= count:
+            break
+    log["sentinels"] = screen.size
+    log["eigenvalue_checks"] = {"pre": screen.pre, "full": screen.full}
+    return chosen, log
+
+
+def _search(names, x, J, h, paths, batched_J, stable, iterations, min_step, tries) -> None:
+    """Compass search rounds (in place) of :func:`polish_network_starts`; a network whose
+    step ``h`` is 0 is finished."""
+    for _ in range(iterations):
+        live = [k for k in names if h[k] > np.log(min_step)]
+        if not live:
+            return
+        # every direction of {-1, 0, 1}^p: the max-type J_f has kinks along which all
+        # axis moves ascend, while a diagonal one still descends
+        trial = [(k, x[k] + h[k] * np.asarray(u, float)) for k in live
+                 for u in product((-1, 0, 1), repeat=x[k].size) if any(u)]
+        Jt = batched_J(trial)
+        for k in live:
+            mine = [i for i, (name, _) in enumerate(trial) if name == k]
+            better = [i for i in sorted(mine, key=lambda i: Jt[i]) if Jt[i] < J[k] * (1 - 1e-9)]
+            for i in better[:tries]:
+                if stable(k, trial[i][1]):
+                    x[k], J[k] = trial[i][1], float(Jt[i])
+                    paths[k].append(x[k].copy())
+                    break
+            else:
+                h[k] /= 2
+
+
+def _last_stable(net, path: list[np.ndarray], screen: "StabilityScreen"
+                 ) -> tuple[np.ndarray | None, int | None]:
+    """(The last point of ``path`` found PR and stable on the whole grid by bisection, or
+    None if its first point is not; the index of a model an unstable point failed on, or
+    None if the end point is stable.)"""
+    bad: list[int] = []
+
+    def ok(i: int) -> bool:
+        num, den = net.admittance(dict(zip(net.element_names, np.exp(path[i]))))
+        if not is_positive_real(num, den).positive_real:
+            return False
+        st = screen.full_check(num, den)
+        if not st.stable:
+            bad.append(st.model_index)
+        return st.stable
+
+    if ok(len(path) - 1):
+        return path[-1], None
+    if len(path) == 1 or not ok(0):
+        return None, (bad[0] if bad else None)
+    lo, hi = 0, len(path) - 1          # path[lo] stable, path[hi] not
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if ok(mid):
+            lo = mid
+        else:
+            hi = mid
+    return path[lo], (bad[0] if bad else None)
