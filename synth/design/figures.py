@@ -145,11 +145,17 @@ def road_forcing_bode(grid: ModelGrid, designs: Designs, roll_deg: float, speed:
         gain = np.abs(fr.P11[0] / (1 + 1j * omega * Y * fr.G[0]))
         data[label] = gain
         ax.semilogx(omega, 20 * np.log10(np.maximum(gain, 1e-12)), label=label)
-    ax.set_xlabel("frequency (rad/s)")
+    # name the modes: shade the bands in which wobble and weave are sought
+    for (lo, hi), name, shade in ((WEAVE_BAND, "weave band", "0.97"),
+                                  (WOBBLE_BAND, "wobble band", "0.92")):
+        ax.axvspan(lo, hi, color=shade, zorder=0)
+        ax.annotate(name, xy=((lo * hi) ** 0.5, 0.01), xycoords=("data", "axes fraction"),
+                    ha="center", va="bottom", fontsize=7, color="0.35")
+    ax.set_xlabel("frequency ω (rad/s)")
     ax.set_ylabel("|δ/d| (dB re 1 rad/m)")
     ax.set_title(f"road forcing, roll {roll_deg:g} deg, {speed:g} m/s")
     ax.grid(True, which="both", lw=0.3)
-    ax.legend()
+    ax.legend(fontsize=8)
     return fig, data
 
 
