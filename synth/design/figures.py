@@ -59,7 +59,7 @@ def jt_surface(grid: ModelGrid, num: np.ndarray, den: np.ndarray, title: str = "
     """Per-trim max tan φ over speed × roll; data: rolls (deg), speeds (m/s), Z."""
     per_model = tan_phi(closed_loop_eigenvalues(grid, num, den)).max(axis=1)
     rolls, speeds, Z = _surface_axes(grid, per_model)
-    return _surface_plot(rolls, speeds, Z, title, "max tan φ"), {
+    return _surface_plot(rolls, speeds, Z, title, "max tan φ (dimensionless)"), {
         "rolls_deg": rolls, "speeds": speeds, "Z": Z, "per_model": per_model}
 
 
