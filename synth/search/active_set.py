@@ -102,8 +102,6 @@ SAME_POINT_FACTOR = 1.01
 RESONANCE_NUDGE = 0.01
 #: Two starts closer than this factor in every value are the same start.
 DISTINCT_FACTOR = 1.5
-#: Random starts kept (at most; besides the hand start) when the family has parent starts.
-WARM_RANDOM = 2
 #: Stability-stage budget when the family has parent starts.
 WARM_CONSTRAINED = 4
 #: Values screened for a parent start's removed element: its admittance at
@@ -380,9 +378,9 @@ def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyRe
     The task contract of :mod:`synth.search.methods`; ``n_starts`` random starts (plus the
     hand start), ``max_iter`` SLSQP iterations per relaxed solve.  ``warm_starts``:
     parent families' optima mapped onto this network (:func:`parent_starts`); with them
-    at most ``WARM_RANDOM`` random starts and ``WARM_CONSTRAINED`` stability stages are
-    spent, and the best stable parent design at its limit is the first "best" (so the
-    result is never worse than it).  Returns the best stable design found, re-evaluated
+    the stability stage is spent on at most ``WARM_CONSTRAINED`` deferred starts besides
+    the parents' own, and the best stable parent design at its limit is the first
+    "best" (so the result is never worse than it).  Returns the best stable design found, re-evaluated
     exactly on the whole grid (``stable=False`` and ``J=inf`` when no start gives a
     design stable at every trim).
     """
@@ -396,9 +394,10 @@ def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyRe
     target = fast_target(exact)     # compiled admittance in the loop; exact at the end
     fam = _Family(target, grid, fr, max_iter)
     limits, warm = parent_starts(target, fr, list(warm_starts))
-    n_random = min(n_starts, WARM_RANDOM) if limits or warm else n_starts
-    starts = screened_starts(target, fr, np.random.default_rng(seed), n_random)
+    starts = screened_starts(target, fr, np.random.default_rng(seed), n_starts)
     first = min(limits + warm + starts[:1], key=lambda s: s[2])[1]
+    # pass 1 (J_f alone) is cheap: every start takes it, the parents' ones too
+    starts = sorted(starts + warm, key=lambda s: s[2])
     fam.active = set(np.argsort(-fam.jf_per_trim(first), kind="stable")
                      [:INITIAL_ACTIVE].tolist())
     best: tuple[float, np.ndarray] | None = None

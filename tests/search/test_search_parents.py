@@ -2,19 +2,21 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import pytest
 
 from synth.design.plant_source import load_plant
 from synth.errors import SynthError
-from synth.networks import parse
+from synth.networks import Network, parse
 from synth.search.active_set import optimize_active_set
 from synth.search.compiled import CompiledAdmittance, fast_target
 from synth.search.parents import pair_elements, reductions
 from synth.search.runner import SearchSpec, enumerate_families, run_search
 from synth.search.store import ResultStore
 from synth.design.parameterisation import design_target
-from topologies import canonical_key, iter_networks
+from topologies import canonical_key, iter_networks, mcmillan_degree
 
 OMEGA = np.logspace(0, 2.5, 7)
 
@@ -125,3 +127,54 @@ def test_runner_gives_children_their_parents_optima(tmp_path, small):
     cold = SearchSpec(max_elements=2, kinds="kc", n_starts=1, max_iter=30,
                       references=False, parent_starts=False)
     assert cold.result_settings(fr) != spec.result_settings(fr)
+
+
+@dataclass(frozen=True)
+class _Family:
+    key: str
+    representative: Network
+    mcmillan_degree: int
+
+
+def _lineage(text: str) -> list[_Family]:
+    """``text``'s family and every ancestor by repeated reduction (what a search holds)."""
+    seen: dict[str, Network] = {}
+    todo = [parse(text)]
+    while todo:
+        net = todo.pop()
+        key = canonical_key(net)
+        if key not in seen:
+            seen[key] = parse(str(net.relabel()))
+            todo += [r.network for r in reductions(net)]
+    return [_Family(k, n, mcmillan_degree(n)) for k, n in seen.items()]
+
+
+@pytest.mark.slow
+def test_quick_paper_search_finds_the_p_k_s_c_b_optimum(tmp_path):
+    """The quick paper search's settings (one random start, 50 iterations, seed 0) on the
+    shipped plant: p(k,s(c,b)) reaches its optimum 24.892 (8-start search: 24.8920) from
+    its parent s(c,b)'s optimum; from its own starts alone it stopped at p(k,c)'s
+    optimum 29.73 (measured before parent starts; also checked here)."""
+    from synth.paper.settings import settings_for
+
+    try:
+        grid, fr = load_plant(None)
+    except SynthError as exc:
+        pytest.skip(f"shipped plant not available: {exc}")
+    s = settings_for("quick")
+    families = _lineage("p(k,s(c,b))")
+    assert {f.key for f in families} >= {"sp:s(c,b)", "sp:p(k,c)", "sp:p(k,b)", "sp:c"}
+
+    def best(parent_starts: bool) -> float:
+        spec = SearchSpec(max_elements=s.search_max_elements, criterion="Jf",
+                          n_starts=s.search_starts, max_iter=s.sqp_max_iter, seed=s.seed,
+                          references=False, parent_starts=parent_starts)
+        path = tmp_path / f"{parent_starts}.sqlite"
+        summary = run_search(spec, grid, path, fr=fr, engine="serial", families=families,
+                             progress=False)
+        with ResultStore(path) as store:
+            return next(r.J for r in store.results(summary.scope)
+                        if r.family_key == "sp:p(k,s(c,b))")
+
+    assert best(True) == pytest.approx(24.892, rel=2e-4)
+    assert best(False) > 24.892 * 1.01
