@@ -243,26 +243,32 @@ def observer_form(comp: CompensatorRealisation) -> CompensatorRealisation:
     return CompensatorRealisation(comp.b_inf, A, comp.C[::-1].copy(), C, comp.D)
 
 
-def closed_loop_hessenberg(grid: ModelGrid, num: np.ndarray, den: np.ndarray) -> np.ndarray:
+def closed_loop_hessenberg(grid: ModelGrid, num: np.ndarray, den: np.ndarray,
+                           models: np.ndarray | None = None) -> np.ndarray:
     """Closed-loop matrices on [x_c; Q⁻¹x], upper Hessenberg, shape (n_models, n_c + n, n_c + n).
 
     Similar to :func:`closed_loop_matrices` (same eigenvalues; a right eigenvector [x; x_c]
     there is [T x_c; Q⁻¹x] here, T the compensator's change of realisation), built in
-    O(n²) per model from cached data."""
+    O(n²) per model from cached data.  ``models``: indices of the models to build (default
+    all), e.g. the active trims of a constraint-generation loop; rows follow that order."""
     loop = hessenberg_loop(grid)
+    H, beta, caq, ca2q, cab = loop.H, loop.beta, loop.caq, loop.ca2q, loop.cab
+    if models is not None:
+        idx = np.asarray(models, dtype=np.intp)
+        H, beta, caq, ca2q, cab = H[idx], beta[idx], caq[idx], ca2q[idx], cab[idx]
     comp = observer_form(realise_admittance(num, den))
-    m, n = loop.caq.shape
+    m, n = caq.shape
     nc = comp.order
-    gain = _loop_gain(comp, loop.cab)
-    k_x = -(comp.b_inf * loop.ca2q + comp.D * loop.caq) / gain[:, None]   # T = k_x Q ξ + k_c x_c
+    gain = _loop_gain(comp, cab)
+    k_x = -(comp.b_inf * ca2q + comp.D * caq) / gain[:, None]   # T = k_x Q ξ + k_c x_c
     out = np.empty((m, nc + n, nc + n))
-    out[:, nc:, nc:] = loop.H
-    out[:, nc, nc:] += loop.beta[:, None] * k_x
+    out[:, nc:, nc:] = H
+    out[:, nc, nc:] += beta[:, None] * k_x
     if nc:
         out[:, :nc, :nc] = comp.A
-        out[:, :nc, nc:] = comp.B[None, :, None] * loop.caq[:, None, :]
+        out[:, :nc, nc:] = comp.B[None, :, None] * caq[:, None, :]
         out[:, nc:, :nc] = 0.0
-        out[:, nc, nc - 1] = -loop.beta / gain       # k_c = −e_n/gain
+        out[:, nc, nc - 1] = -beta / gain       # k_c = −e_n/gain
     return out
 
 

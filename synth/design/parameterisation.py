@@ -282,10 +282,9 @@ class BiquadraticParameterisation(Parameterisation):
 def _drop_negligible_leading(Q: np.ndarray) -> np.ndarray:
     """Denominator rows (q2², q1², q0²) with a negligible leading coefficient set to 0."""
     Q = np.array(Q, float)
-    for lead, nxt in ((0, 1), (1, 2)):
-        earlier_zero = Q[:, :lead].sum(axis=1) == 0 if lead else np.ones(len(Q), bool)
-        tiny = earlier_zero & (Q[:, lead] > 0) & (Q[:, lead] < SC5_NEGLIGIBLE * Q[:, nxt:].max(axis=1))
-        Q[tiny, lead] = 0.0
+    q2, q1, q0 = Q[:, 0], Q[:, 1], Q[:, 2]              # views: the updates land in Q
+    q2[(q2 > 0) & (q2 < SC5_NEGLIGIBLE * np.maximum(q1, q0))] = 0.0
+    q1[(q2 == 0) & (q1 > 0) & (q1 < SC5_NEGLIGIBLE * q0)] = 0.0
     return Q
 
 

@@ -105,6 +105,8 @@ class OptimizationResult:
     evaluation: CriterionResult | None = None
     coefficients: dict | None = None
     unstable_mode: dict | None = None
+    #: SC-5 on J_f: each boundary network's screening (see :func:`_screen_network`)
+    screening: list | None = None
 
     def to_dict(self) -> dict:
         out: dict[str, Any] = {"network": self.network, "criterion": self.criterion,
@@ -116,9 +118,19 @@ class OptimizationResult:
             out["admittance"] = self.coefficients
         if self.unstable_mode is not None:
             out["unstable_mode"] = self.unstable_mode
+        if self.screening is not None:
+            out["screening"] = [dict(s) for s in self.screening]
         if self.evaluation is not None and self.evaluation.detail.get("ties"):
             out["worst_ties"] = list(self.evaluation.detail["ties"])
         return out
+
+
+@dataclass(frozen=True)
+class _SubTables:
+    """The rows of the J_f tables (jω G and W) of the active models."""
+
+    H: np.ndarray
+    W: np.ndarray
 
 
 class _Problem:
@@ -142,12 +154,41 @@ class _Problem:
         self._eig: dict[bytes, np.ndarray] = {}
         self._grad: dict[tuple[bytes, bytes], np.ndarray] = {}
         self.evaluations = 0
+        #: best verified J of earlier starts (J_f early stopping, see :func:`_run_start`)
+        self.incumbent: float | None = None
+        #: model indices the eigenvalue constraints are built on (None: every model)
+        self.active: np.ndarray | None = None
+        #: model indices the J_f epigraph constraints are built on (None: every model)
+        self.jf_active: np.ndarray | None = None
         if criterion == "Jf":
-            self.tables = _jf_tables(fr, gamma, road)
+            self.tables = self._jf_full = _jf_tables(fr, gamma, road)
+
+    def set_jf_active(self, models: Sequence[int] | None) -> None:
+        """Restrict the J_f epigraph constraints t ≥ J_m to ``models`` (None: all)."""
+        full = self._jf_full
+        if models is None:
+            self.jf_active, self.tables = None, full
+            return
+        idx = np.array(sorted(set(int(i) for i in models)), dtype=np.intp)
+        self.jf_active = idx
+        self.tables = _SubTables(H=full.H[idx], W=full.W[idx])
+
+    def jf_all(self, z: np.ndarray) -> np.ndarray:
+        """J_m(z) on every model (n_models,), whatever the active set."""
+        t = self._jf_full
+        Y = self.target.response(np.asarray(z, float)[None, :], self.fr.omega)[0]
+        return (t.W / np.abs(1.0 + Y[None, :] * t.H)).max(axis=1)
+
+    def set_active(self, models: Sequence[int] | None) -> None:
+        """Restrict the eigenvalue (stability, J_t) constraints to ``models`` (None: all)."""
+        self.active = None if models is None else np.array(sorted(set(int(i) for i in models)),
+                                                           dtype=np.intp)
+        self._eig.clear()
+        self._grad.clear()
 
     def matrices(self, z: np.ndarray) -> np.ndarray:
         num, den = self.target.admittance(z)
-        return closed_loop_hessenberg(self.grid, num, den)
+        return closed_loop_hessenberg(self.grid, num, den, self.active)
 
     # -- eigenvalues (cached per z) and the z-gradients of picked modes
     def eig(self, z: np.ndarray) -> np.ndarray:
@@ -349,38 +390,191 @@ def _slsqp(problem: _Problem, v0: np.ndarray, max_iter: int):
                     options={"maxiter": max_iter, "ftol": 1e-7})
 
 
+#: Constraint generation over trims (J_f only; J_t keeps every trim).  The SLSQP sees
+#: * the J_f constraints t ≥ J_m of the trims with J_m within JF_BAND of the largest at the
+#:   start (at least JF_INITIAL trims, the largest first), and
+#: * with stability enforced, the stability constraints of the STAB_INITIAL trims least
+#:   stable at the relaxed optimum (plus STAB_INITIAL // 2 least stable at the start);
+#: after each run every trim is checked and up to ACTIVE_ADD violators of each kind
+#: (J_m > t, or Re λ > −ε) are added, worst first, for at most ACTIVE_ROUNDS runs.  At a
+#: minimax optimum only a handful of trims are active (the shipped plant: wobble and weave
+#: at the grid's edges), so each iteration's QP and eigenvalues are a few % of the grid's.
+JF_BAND = 0.2
+JF_INITIAL = 24
+STAB_INITIAL = 8
+ACTIVE_ADD = 8
+ACTIVE_ROUNDS = 10
+#: A trim violates the J_f epigraph when J_m > t (1 + this): SLSQP's own feasibility tolerance.
+JF_VIOLATION_RTOL = 1e-9
+
+
+def _least_stable(problem: _Problem, z: np.ndarray, count: int) -> list[int]:
+    """Indices of the ``count`` models with the smallest stability margin at ``z`` (all models)."""
+    problem.set_active(None)
+    return np.argsort(problem.stability_margins(z), kind="stable")[:count].tolist()
+
+
+def _initial_jf_trims(problem: _Problem, z: np.ndarray) -> set[int]:
+    Jm = problem.jf_all(z)
+    order = np.argsort(-Jm, kind="stable")
+    band = int(np.count_nonzero(Jm >= (1.0 - JF_BAND) * Jm.max()))
+    return set(order[:max(JF_INITIAL, band)].tolist())
+
+
+def _slsqp_active_trims(problem: _Problem, v0: np.ndarray, max_iter: int, relaxed: np.ndarray
+                        ) -> tuple[Any, int, str]:
+    """SLSQP on growing sets of active trims (see :data:`JF_BAND`); returns (last solution,
+    total iterations, a note on the active sets).  The caller verifies the final point on
+    the whole grid independently."""
+    enforce = problem.enforce_stability
+    jf_set = _initial_jf_trims(problem, v0[:-1])
+    stab: set[int] = set()
+    if enforce:
+        stab = set(_least_stable(problem, relaxed, STAB_INITIAL))
+        stab |= set(_least_stable(problem, v0[:-1], STAB_INITIAL // 2))
+    v, nit, sol, rounds = np.array(v0, float), 0, None, 0
+    try:
+        for rounds in range(1, ACTIVE_ROUNDS + 1):
+            problem.set_jf_active(sorted(jf_set))
+            problem.set_active(sorted(stab) if enforce else None)
+            # one iteration budget (max_iter) for all rounds together, at least 10 per round
+            sol = _slsqp(problem, v, max(10, max_iter - nit))
+            nit += int(sol.nit)
+            z, t = sol.x[:-1], sol.x[-1] * problem.t0
+            Jm = problem.jf_all(z)
+            new_jf = [int(i) for i in np.argsort(-Jm, kind="stable")
+                      if Jm[i] > t * (1 + JF_VIOLATION_RTOL) and int(i) not in jf_set][:ACTIVE_ADD]
+            new_stab: list[int] = []
+            if enforce:
+                problem.set_active(None)
+                margins = problem.stability_margins(z)
+                new_stab = [int(i) for i in np.argsort(margins, kind="stable")
+                            if margins[i] < 0 and int(i) not in stab][:ACTIVE_ADD]
+            if not (new_jf or new_stab) or nit >= max_iter:
+                break
+            jf_set |= set(new_jf)
+            stab |= set(new_stab)
+            # warm start from the end point if it improved J_f over the whole grid (and, with
+            # stability enforced, is stable); else from v0 again: an end point found without
+            # some trims can lie far inside their bad region (p(k,s(c,b)) on the shipped
+            # plant, always warm: 41.3 instead of 24.9)
+            J_start = problem.jf_all(v0[:-1]).max()
+            stable_end = not enforce or margins.min() > -problem.margin
+            v = (np.append(z, Jm.max() / problem.t0) if Jm.max() < J_start and stable_end
+                 else np.array(v0, float))
+    finally:
+        problem.set_jf_active(None)
+        problem.set_active(None)
+    note = f"{len(jf_set)} J_f trims" + (f", {len(stab)} stability trims" if enforce else "")
+    return sol, nit, f"{note}, {rounds} round(s)"
+
+
+#: After a feasible J_f run, SLSQP is restarted from where it ended (fresh quasi-Newton
+#: model) up to POLISH_ROUNDS times while J drops by more than POLISH_RTOL relative: on the
+#: epigraph of a max over 560 trims it often stops early (SC-2 on the shipped plant:
+#: 28.3575 after the first run, 28.3318 after one restart).
+POLISH_ROUNDS = 3
+POLISH_RTOL = 1e-7
+#: A start whose result is more than this (relative) above an earlier start's verified
+#: best is not polished: restarts gain ~0.1–1 % (measured), not enough to matter.
+POLISH_WITHIN = 0.02
+
+
+def _solve(problem: _Problem, v0: np.ndarray, max_iter: int, enforce: bool,
+           relaxed: np.ndarray) -> tuple[np.ndarray, bool, str, int, str]:
+    """One SLSQP solve from v0: (z, success, message, iterations, note).  J_f with
+    ``enforce``: stability on the active trims, ``relaxed`` seeding them."""
+    problem.enforce_stability = enforce
+    try:
+        if problem.criterion == "Jf":
+            sol, nit, active = _slsqp_active_trims(problem, v0, max_iter, relaxed)
+            note = f" (active trims: {active})"
+        else:
+            sol, note = _slsqp(problem, v0, max_iter), ""
+            nit = int(sol.nit)
+        return sol.x[:-1], bool(sol.success), str(sol.message), nit, note
+    except (SynthError, np.linalg.LinAlgError, ValueError) as exc:
+        return v0[:-1], False, f"optimiser failed: {exc}", 0, ""
+
+
+def _verified(problem: _Problem, z: np.ndarray) -> tuple[CriterionResult, bool]:
+    """Independent evaluation at z on every model, and feasibility (stable, finite, PR)."""
+    target = problem.target
+    final = _evaluate(target, z, problem.grid, problem.fr, problem.criterion, problem.gamma,
+                      problem.road)
+    pr_ok = target.constraints(z).size == 0 or bool(np.all(target.constraints(z) >= -1e-9))
+    return final, bool(final.stable and math.isfinite(final.J) and pr_ok)
+
+
+def _polish(problem: _Problem, z: np.ndarray, final: CriterionResult, max_iter: int
+            ) -> tuple[np.ndarray, CriterionResult, int, int]:
+    """J_f: restart SLSQP from a verified feasible z (see :data:`POLISH_ROUNDS`), relaxed
+    first and, if that ends unstable, with the stability constraints on active trims.
+    Returns (z, evaluation, iterations, restarts that improved)."""
+    nit_total, gained = 0, 0
+    for _ in range(POLISH_ROUNDS):
+        problem.t0 = final.J                       # τ = 1 at the restart, as for a fresh start
+        v = np.append(z, 1.0)
+        best = None
+        for enforce in (False, True):
+            zn, _, _, nit, _ = _solve(problem, v, max_iter, enforce, z)
+            nit_total += nit
+            cand, ok = _verified(problem, zn)
+            if ok:
+                best = (zn, cand)
+                break
+        if best is None or not best[1].J < final.J * (1 - POLISH_RTOL):
+            break
+        z, final = best
+        gained += 1
+    return z, final, nit_total, gained
+
+
 def _run_start(problem: _Problem, label: str, z0: np.ndarray, max_iter: int) -> StartOutcome:
     """One SLSQP run.  For J_f the stability constraints are first left out (J_f alone is
     ~100× cheaper than the eigenvalues); if the independent check finds the result stable,
     the constraints were inactive there and it is also a local optimum of the constrained
-    problem; otherwise the run is repeated from the same start with them enforced."""
-    target, grid, fr = problem.target, problem.grid, problem.fr
+    problem; otherwise the run is repeated from the same start with them enforced on the
+    active trims only (:func:`_slsqp_active_trims`).  A feasible J_f result is then
+    polished by restarts (:func:`_polish`)."""
+    target = problem.target
     t_start = time.perf_counter()
     ev0 = problem.evaluations
-    start_eval = _evaluate(target, z0, grid, fr, problem.criterion, problem.gamma, problem.road)
+    start_eval, start_ok = _verified(problem, z0)
     J0 = start_eval.J if (start_eval.stable and math.isfinite(start_eval.J)) else None
     problem.t0 = J0 if J0 is not None else (
         max(start_eval.J, 1.0) if math.isfinite(start_eval.J) else 1e3)
     v0 = np.append(z0, 1.0 if J0 is not None else 2.0)
     phases = [False, True] if problem.criterion == "Jf" else [True]
-    nit_total = 0
+    nit_total, note = 0, ""
+    z = z0
+    early = ""
     for enforce in phases:
-        problem.enforce_stability = enforce
-        try:
-            sol = _slsqp(problem, v0, max_iter)
-            z, success, message, nit = sol.x[:-1], bool(sol.success), str(sol.message), int(sol.nit)
-        except (SynthError, np.linalg.LinAlgError, ValueError) as exc:
-            z, success, message, nit = z0, False, f"optimiser failed: {exc}", 0
+        z, success, message, nit, note = _solve(problem, v0, max_iter, enforce, z)
         nit_total += nit
-        final = _evaluate(target, z, grid, fr, problem.criterion, problem.gamma, problem.road)
-        pr_ok = target.constraints(z).size == 0 or bool(np.all(target.constraints(z) >= -1e-9))
-        feasible = final.stable and math.isfinite(final.J) and pr_ok
+        final, feasible = _verified(problem, z)
         if feasible:
             break
+        incumbent = problem.incumbent
+        if not enforce and incumbent is not None and final.J >= incumbent:
+            # early stop: the relaxed optimum is unstable and already no better than a
+            # feasible result of an earlier start; adding constraints from the same start
+            # is not expected to end lower (a heuristic, reported as such)
+            early = (f"; stopped early: relaxed optimum J = {final.J:.6g} (unstable) ≥ best "
+                     f"so far {incumbent:.6g}, stability phase skipped")
+            break
     mode = ("stability constraints enforced" if problem.enforce_stability
-            else "stability constraints inactive (verified)")
-    start_pr = target.constraints(z0).size == 0 or bool(np.all(target.constraints(z0) >= -1e-9))
-    if J0 is not None and start_pr and not (feasible and final.J <= J0):
+            else "stability constraints not enforced" if early
+            else "stability constraints inactive (verified)") + note + early
+    far = problem.incumbent is not None and final.J > problem.incumbent * (1 + POLISH_WITHIN)
+    if feasible and problem.criterion == "Jf" and far:
+        mode += f"; not polished (more than {POLISH_WITHIN:.0%} above the best so far)"
+    elif feasible and problem.criterion == "Jf":
+        z, final, nit, gained = _polish(problem, z, final, max_iter)
+        nit_total += nit
+        if gained:
+            mode += f"; improved by {gained} restart(s)"
+    if J0 is not None and start_ok and not (feasible and final.J <= J0):
         # never report worse than a feasible start: SLSQP can end worse (or infeasible)
         mode += (f"; kept the start (SLSQP ended at J = {final.J:.6g})" if feasible
                  else "; kept the start (SLSQP ended infeasible)")
@@ -441,29 +635,103 @@ def _screened_random_starts(target: Parameterisation, grid: ModelGrid,
     return [(f"random {k} (best of {pool_size} screened)", pool[i]) for k, i in enumerate(picked)]
 
 
+#: SC-5 on J_f: the boundary networks are only *starts*, so instead of optimising all
+#: nine, each is screened: its elements on a log grid (SCREEN_POINTS_3 values per element
+#: for three elements, SCREEN_POINTS_4 for four) within a factor SCREEN_SPAN either side of
+#: its hand/generic start, ranked by the batched J_f, the best SCREEN_STABLE_CHECKS checked
+#: for stability on every model.  The SCREEN_NETWORKS networks with the best stable screened
+#: points are then optimised by SQP from there, and their optima are SC-5's starts.
+SCREEN_SPAN = 30.0
+SCREEN_POINTS_3 = 10
+SCREEN_POINTS_4 = 6
+SCREEN_STABLE_CHECKS = 6
+SCREEN_SENTINEL_CHECKS = 200
+SCREEN_NETWORKS = 3
+
+
+def _screen_network(name: str, grid: ModelGrid, fr: FrequencyResponseSet, gamma: float,
+                    road: str, sentinels: list[int] | None = None) -> dict:
+    """Best stable point of network ``name`` on its screening grid (see :data:`SCREEN_SPAN`):
+    {"network", "J", "params", "vectors", "checked"}; "J" None if no checked point is stable.
+
+    Candidates are taken in J_f order; each is first checked on the ``sentinels`` trims
+    only (cheap), and the first to pass is checked on every model; a trim that fails that
+    full check joins ``sentinels`` (shared across networks, so the grid's least stable trims
+    are soon all sentinels).  At most SCREEN_STABLE_CHECKS full checks per network."""
+    from synth.design.criteria import jf_from_response, stability
+    sentinels = [] if sentinels is None else sentinels
+    net = design_target(name)
+    n = net.size
+    points = SCREEN_POINTS_3 if n <= 3 else SCREEN_POINTS_4
+    axis = np.linspace(-math.log(SCREEN_SPAN), math.log(SCREEN_SPAN), points)
+    centre = net.z_from(hand_start(net)[1])
+    Z = centre + np.stack(np.meshgrid(*[axis] * n, indexing="ij"), -1).reshape(-1, n)
+    Z = np.clip(Z, *net.bounds)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        Y = net.response(Z, fr.omega)
+    ok = np.all(np.isfinite(Y), axis=1)          # a pole exactly on a design frequency
+    J = np.full(len(Z), np.inf)
+    J[ok] = jf_from_response(Y[ok], fr, gamma, road).J
+    out = {"network": name, "J": None, "params": None, "vectors": int(len(Z)), "checked": 0}
+    for i in np.argsort(J, kind="stable")[:SCREEN_SENTINEL_CHECKS]:
+        if not np.isfinite(J[i]) or out["checked"] >= SCREEN_STABLE_CHECKS:
+            break
+        num, den = net.admittance(Z[i])
+        if sentinels:
+            ev = hessenberg_eigenvalues(closed_loop_hessenberg(grid, num, den, sentinels), 1)
+            if np.any((np.abs(ev.imag) > OSCILLATORY_THRESHOLD) & (ev.real >= 0)):
+                continue
+        out["checked"] += 1
+        verdict = stability(grid, num, den)
+        if verdict.stable:
+            out.update(J=float(J[i]), params=net.params(Z[i]))
+            break
+        sentinels.append(verdict.model_index)
+    return out
+
+
 def _boundary_starts(target: BiquadraticParameterisation, grid: ModelGrid,
                      fr: FrequencyResponseSet | None, criterion: str, max_iter: int,
                      gamma: float, road: str, margin: float,
-                     known: Mapping[str, "OptimizationResult"] | None = None
-                     ) -> list[tuple[str, np.ndarray]]:
-    """SC-5 starts at the SQP optima of :data:`SC5_BOUNDARY_NETWORKS` (hand starts only,
-    unless ``known`` already holds a result for that name on this criterion), each written
-    as a biquadratic (exactly: zero coefficients stay zero); networks that no start
-    stabilises are skipped."""
-    out = []
+                     known: Mapping[str, "OptimizationResult"] | None = None,
+                     screening: list | None = None) -> list[tuple[str, np.ndarray]]:
+    """SC-5 starts at the SQP optima of boundary networks, each written as a biquadratic
+    (exactly: zero coefficients stay zero); networks that no start stabilises are skipped.
+
+    J_t: every one of :data:`SC5_BOUNDARY_NETWORKS`, from its hand start.  J_f: the
+    :data:`SCREEN_NETWORKS` best screened ones (:func:`_screen_network`), from their
+    screened points; each network's screening is appended to ``screening``.  Either way a
+    network in ``known`` (already optimised on this criterion) is used as given."""
     known = known or {}
-    for name in SC5_BOUNDARY_NETWORKS:
+    names = list(SC5_BOUNDARY_NETWORKS)
+    run_from: dict[str, list | None] = {n: None for n in names}
+    if criterion == "Jf":
+        sentinels: list[int] = []
+        screened = [_screen_network(n, grid, fr, gamma, road, sentinels) for n in names
+                    if not (n in known and known[n].criterion == criterion)]
+        ranked = sorted((s for s in screened if s["J"] is not None), key=lambda s: s["J"])
+        chosen = {s["network"] for s in ranked[:SCREEN_NETWORKS]}
+        for s in screened:
+            s["optimised"] = s["network"] in chosen
+            if screening is not None:
+                screening.append(s)
+        names = [n for n in names if n in chosen or (n in known and known[n].criterion == criterion)]
+        run_from = {s["network"]: [s["params"]] for s in ranked[:SCREEN_NETWORKS]}
+    out = []
+    for name in names:
         res = known.get(name)
         if res is None or res.criterion != criterion:
-            res = optimize_network(name, grid, fr, criterion, n_random=0, max_iter=max_iter,
-                                   gamma=gamma, road=road, stability_margin=margin,
-                                   raise_if_infeasible=False)
+            res = optimize_network(name, grid, fr, criterion, starts=run_from.get(name),
+                                   n_random=0, max_iter=max_iter, gamma=gamma, road=road,
+                                   stability_margin=margin, raise_if_infeasible=False)
         if not res.stable:
             continue
         num, den = design_target(name).admittance(design_target(name).z_from(res.params))
-        out.append((f"{name} optimum as SC-5 ({criterion} = {res.J:.6g}, "
+        out.append((res.J, f"{name} optimum as SC-5 ({criterion} = {res.J:.6g}, "
                     f"{res.elapsed_s:.2f} s)", target.z_from_coefficients(num, den)))
-    return out
+    if criterion == "Jf":
+        out.sort(key=lambda o: o[0])
+    return [(label, z) for _, label, z in out]
 
 
 def optimize_network(network: Any, grid: ModelGrid, fr: FrequencyResponseSet | None,
@@ -509,14 +777,23 @@ def optimize_network(network: Any, grid: ModelGrid, fr: FrequencyResponseSet | N
     else:
         for i, params in enumerate(starts):
             start_list.append((f"given {i}", target.z_from(params)))
+    screening: list | None = None
     if starts is None and isinstance(target, BiquadraticParameterisation):
-        start_list += _boundary_starts(target, grid, fr, criterion, max_iter, gamma, road,
-                                       stability_margin, boundary_results)
+        screening = [] if criterion == "Jf" else None
+        boundary = _boundary_starts(target, grid, fr, criterion, max_iter, gamma, road,
+                                    stability_margin, boundary_results, screening)
+        # J_f: the boundary optima first, best first, so early stopping has an incumbent
+        start_list = boundary + start_list if criterion == "Jf" else start_list + boundary
     rng = np.random.default_rng(seed)
     start_list += _screened_random_starts(target, grid, fr, criterion, rng, n_random, spread,
                                           screen, gamma, road)
 
-    outcomes = [_run_start(problem, label, z0, max_iter) for label, z0 in start_list]
+    outcomes = []
+    problem.incumbent = None
+    for label, z0 in start_list:
+        outcomes.append(_run_start(problem, label, z0, max_iter))
+        if outcomes[-1].stable and outcomes[-1].J is not None:
+            problem.incumbent = min(outcomes[-1].J, problem.incumbent or math.inf)
     good = [o for o in outcomes if o.stable]
     elapsed = time.perf_counter() - t_begin
     if not good:
@@ -538,7 +815,8 @@ def optimize_network(network: Any, grid: ModelGrid, fr: FrequencyResponseSet | N
         best = min(outcomes, key=lambda o: (o.unstable_mode or {}).get("worst_real_part")
                    or np.inf)
         return OptimizationResult(target.label, criterion, best.params, best.J, best.worst,
-                                  False, outcomes, elapsed, unstable_mode=best.unstable_mode)
+                                  False, outcomes, elapsed, unstable_mode=best.unstable_mode,
+                                  screening=screening)
     best = min(good, key=lambda o: o.J)
     z = target.z_from(best.params)
     evaluation = _evaluate(target, z, grid, fr, criterion, gamma, road)
@@ -549,4 +827,4 @@ def optimize_network(network: Any, grid: ModelGrid, fr: FrequencyResponseSet | N
         network=target.label, criterion=criterion, params=best.params, J=best.J,
         worst=dict(evaluation.worst), stable=True, starts=outcomes,
         elapsed_s=time.perf_counter() - t_begin, evaluation=evaluation,
-        coefficients={"num": num.tolist(), "den": den.tolist()})
+        coefficients={"num": num.tolist(), "den": den.tolist()}, screening=screening)

@@ -64,7 +64,11 @@ def test_sc5_never_worse_than_the_boundary_networks(grid, fr):
     best = min(r.J for r in own.values() if r.stable)
     assert res.stable and res.J <= best * (1 + 1e-9)
     labels = [s.label for s in res.starts]
-    assert sum("optimum as SC-5" in label for label in labels) == sum(r.stable for r in own.values())
+    # J_f: every boundary network is screened, only the best few are optimised as starts
+    assert sorted(s["network"] for s in res.screening) == sorted(SC5_BOUNDARY_NETWORKS)
+    used = [s["network"] for s in res.screening if s["optimised"]]
+    assert 0 < len(used) <= sqp.SCREEN_NETWORKS
+    assert sum("optimum as SC-5" in label for label in labels) == sum(own[n].stable for n in used)
     z = SC5.z_from(res.params)
     assert SC5.constraints(z)[0] >= -1e-9
     assert SC5.biquadratic(z).pr_margin() >= -1e-9 * max(res.params.values()) ** 2
