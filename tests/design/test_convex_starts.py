@@ -202,3 +202,76 @@ def test_given_sqp_result_is_used_and_skipping_it_works(grid, fr):
     assert res.starts[0]["J_start"] == pytest.approx(sqp.J, rel=1e-6)
     cold = optimize_convex("SC-5", grid, fr, restarts=0, settings=FAST, sqp=None)
     assert "sqp" not in cold.to_dict()["comparison"]
+
+
+@pytest.fixture(scope="module")
+def wide_plant():
+    """42 trims: more than the 40 sentinels, so the pre-check is exercised."""
+    grid = synthetic_grid(rolls_deg=(0, 10, 20, 30, 40, 45), speeds=(8, 20, 35, 50, 62, 70, 75))
+    return grid, FrequencyResponseSet.from_grid(grid)
+
+
+def test_batched_admittance_matches_the_network_algebra():
+    from synth.design.convex.starts import batched_admittance
+    rng = np.random.default_rng(3)
+    for text in SMALL_NETWORKS + ("s(k,p(c1,s(c2,b)))", "p(s(k,c),s(c2,b))"):
+        net = parse(text)
+        vals = np.exp(rng.normal(0.0, 2.0, size=(4, len(net.element_names))))
+        nums, dens = batched_admittance(net, vals)
+        for v, n, d in zip(vals, nums, dens):
+            n_ref, d_ref = net.admittance(dict(zip(net.element_names, v)))
+            assert n.shape == n_ref.shape and d.shape == d_ref.shape, text
+            assert np.allclose(n, n_ref, rtol=1e-12) and np.allclose(d, d_ref, rtol=1e-12)
+
+
+def test_polished_network_starts_are_stable_and_no_worse_than_their_seed(wide_plant):
+    """Each polished start is PR and stable on every trim (eigenvalues, not the sentinels),
+    its label's J_f is the criteria module's, and it is no worse than its seed — the
+    network's best coarse member (of 12) stable on the sentinels — when that seed is
+    stable on the whole grid (the search only accepts improving moves)."""
+    from synth.design.convex.starts import StabilityScreen, polish_network_starts
+    grid, fr = wide_plant
+    c = damper_scan(grid, fr).c
+    cands = network_starts(2, c, OMEGA_S, sizes=(0.5, 1.0, 2.0, 4.0))
+    polished, log = polish_network_starts(grid, fr, cands, 3, 2, OMEGA_S, networks=3)
+    assert 1 <= len(polished) <= 3 and log["admissible"] == len(polished)
+    assert log["eigenvalue_checks"]["pre"] > 0
+    Js = []
+    for p in polished:
+        ev = evaluate_admittance(p.num, p.den, None, grid, fr, "Jf")
+        assert ev.stable and is_positive_real(p.num, p.den).positive_real
+        assert f"{ev.J:.5g}" in p.label
+        Js.append(ev.J)
+        members = [s for s in cands if s.network == p.network]
+        coarse = [evaluate_admittance(s.num, s.den, None, grid, fr, "Jf").J for s in members]
+        small = StabilityScreen(grid).small
+        seed = next(i for i in np.argsort(coarse, kind="stable")[:12]
+                    if stability(small, members[i].num, members[i].den).stable)
+        if stability(grid, members[seed].num, members[seed].den).stable:
+            assert ev.J <= coarse[seed] * (1 + 1e-9)
+    assert Js == sorted(Js)                            # best first
+
+
+def test_a_trim_failing_the_full_check_joins_the_sentinels(wide_plant):
+    """After one whole-grid failure on a trim outside the sentinels, the same unstable
+    design is rejected by the pre-check alone."""
+    from synth.design.convex.families import pr_family
+    from synth.design.convex.iterative import _admissible, _scale, problem_for
+    from synth.design.convex.starts import StabilityScreen
+    grid, fr = wide_plant
+    prob = problem_for(grid, fr, pr_family(0))
+    unstable = [c for c in np.geomspace(0.05, 500, 60)
+                if not stability(grid, [c], [1.0]).stable]
+    picked = None
+    for c in unstable:              # a damper unstable only off a 2-trim sentinel set
+        screen = StabilityScreen(grid, sentinels=2)
+        if stability(screen.small, [c], [1.0]).stable:
+            picked = c
+            break
+    if picked is None:
+        pytest.skip("every unstable damper fails on the two sentinels")
+    object.__setattr__(prob, "screen", screen)
+    n, d = _scale(np.array([picked]), prob.omega_s), _scale(np.array([1.0]), prob.omega_s)
+    assert not _admissible(grid, prob, n, d)[0] and screen.full == 1
+    assert screen.size == 3
+    assert not _admissible(grid, prob, n, d)[0] and screen.full == 1      # pre-check only
