@@ -97,6 +97,10 @@ def _add_search_options(p: argparse.ArgumentParser) -> None:
     add_plant_argument(o)
     o.add_argument("--no-references", dest="references", action="store_false",
                    help="do not optimise the references (SC-1 ... SC-5, order-n curve)")
+    o.add_argument("--no-parent-starts", dest="parent_starts", action="store_false",
+                   default=True,
+                   help="do not start families from their parent families' stored optima "
+                        "(J_f, method sqp; default: they do)")
     o.add_argument("--order-curve", type=int, metavar="N",
                    help="J_f reference curve: best PR admittance of each McMillan degree "
                         "1..N (convex method; default N = min(max-elements, 4); 0: none)")
@@ -133,7 +137,8 @@ def search_command(args: argparse.Namespace) -> dict[str, Any]:
         irreducible=args.irreducible, kinds=args.kinds.replace(",", "").replace(" ", ""),
         max_reactive=args.max_reactive, criterion=args.criterion, method=args.method,
         n_starts=args.n_starts, max_iter=args.max_iter, seed=args.seed,
-        references=args.references, optimizer=args.optimizer, order_curve=args.order_curve)
+        references=args.references, optimizer=args.optimizer, order_curve=args.order_curve,
+        parent_starts=args.parent_starts)
     grid, fr = load_plant(args.plant)
     summary = run_search(spec, grid, args.store, fr=fr, engine=args.engine, jobs=args.jobs,
                          scheduler=args.scheduler, progress=args.progress)

@@ -8,6 +8,9 @@ Modules, one job each:
 - :mod:`synth.search.methods`      optimiser adapters (SQP, …) behind the task contract
 - :mod:`synth.search.active_set`   the default J_f optimiser: SQP by constraint generation
                                     over the trims, every result checked on the whole grid
+- :mod:`synth.search.parents`      parent families (one element to its limit) whose stored
+                                    optima start a family's optimisation
+- :mod:`synth.search.compiled`     a network's admittance compiled for the optimiser's loop
 - :mod:`synth.search.engines`      serial, local process pool, Dask distributed
 - :mod:`synth.search.runner`       plan, skip what is stored, run, summarise
 - :mod:`synth.search.report`       ranking, Pareto front, reference marks, plot, netlists

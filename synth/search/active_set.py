@@ -31,6 +31,21 @@ solved on a small *active set* of trims and checked on the whole grid:
    (within ``SAME_POINT_FACTOR``).  The active
    set is shared by the starts of one family, so later starts usually need one check.
 
+5. **Parent starts** (``warm_starts``, handed over by the runner: the stored optima of
+   the families this one contains with one element at its limit, see
+   :mod:`synth.search.parents`) — each parent's design at the limit itself (the removed
+   element at its bound) is checked on the whole grid first, in J_f order, and the first
+   stable one becomes the best so far: the family never ends worse than that parent
+   (its J_f on all pairs is the parent's up to the bound's approximation).  Each parent
+   also gives the removed element at the ``WARM_KEEP`` best of ``WARM_DECADES`` (by J_f
+   screening); that start goes straight into the stability stage (it is next to a
+   stable design; J_f alone runs from there to |Y| → ∞) and takes pass 1 like any
+   other.  With parent starts the second pass resumes at most ``WARM_CONSTRAINED``
+   deferred starts (the stability stage is where the time goes).
+6. **Compiled admittance** — the optimiser works on :func:`synth.search.compiled.fast_target`
+   (the network's polynomials as monomial sums; ``Network.admittance`` was 46 % of the
+   CPU time of the stability stage); the stored verdict uses ``Network.admittance``.
+
 The result is honest whatever the heuristics do: the design returned is re-evaluated with
 :func:`synth.design.criteria.evaluate_admittance` (J_f exactly over all 560 × 100 pairs,
 stability by the eigenvalues of all 560 closed loops) and that verdict is what is stored.

@@ -10,9 +10,16 @@ complete, so a run stopped in any way — Ctrl-C, SIGKILL, power cut — resumes
 stopped when started again with the same store: finished topologies are skipped, nothing
 finished is lost.
 
+With the default J_f optimiser, families start from their *parent* families' stored
+optima (:mod:`synth.search.parents`: one element opened or shorted): the pending tasks
+run in waves of one element count, smallest first, and each wave is given its parents'
+results from the store once the previous wave is stored (:func:`parent_warm_starts`),
+so results stay the same on every engine and after a resume.
+
 Which stored results a run may reuse is decided by its :class:`~synth.search.store.Scope`:
 the plant version, the criterion, and a hash of everything else that changes a result
-(package version, optimiser, starts, iterations, base seed, design frequencies).
+(package version, optimiser, starts, iterations, base seed, design frequencies, parent
+starts).
 Enumeration options (``max_elements``, kinds, …) are not part of it, so a search to 5
 elements reuses every result of an earlier search to 4.
 

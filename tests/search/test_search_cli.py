@@ -86,3 +86,18 @@ def test_help_teaches_with_examples():
     assert "synth search --max-elements 3 --plant synthetic:small" in text and "synth search report" in text
     report = next(a for a in sub._actions if a.dest == "search_command").choices["report"]
     assert "--top" in report.format_help() and "SC-5" in report.format_help()
+
+
+def test_no_parent_starts_reaches_the_spec(monkeypatch, tmp_path, capsys):
+    seen = []
+
+    def fake_run(spec, grid, store, **kwargs):
+        seen.append(spec)
+        raise SystemExit(0)
+
+    monkeypatch.setattr(runner, "run_search", fake_run)
+    for flag, expected in (([], True), (["--no-parent-starts"], False)):
+        with pytest.raises(SystemExit):
+            main(["search", "--max-elements", "2", "--plant", "synthetic:small",
+                  "--store", str(tmp_path / "r.sqlite"), *flag])
+        assert seen[-1].parent_starts is expected and seen[-1].uses_parent_starts is expected
