@@ -120,7 +120,24 @@ def _shipped_plant_rows(repeats, num, den, values, sc3) -> list[dict]:
     t1, s1 = measure(lambda: jf_from_response(sc3.frequency_response(values, fr.omega), fr),
                      repeats * 4)
     return ([row(f"J_f, one SC-3 vector, {size}", t1, s1, repeats * 4, "≤ 1 ms", t1 <= 1e-3)]
-            + _jt_rows(grid, num, den, size, repeats))
+            + _jt_rows(grid, num, den, size, repeats) + _shipped_sqp_rows(grid, fr, size))
+
+
+def _shipped_sqp_rows(grid, fr, size) -> list[dict]:
+    """One SQP optimisation each, as ``synth optimize NETWORK --criterion Jf --method sqp``
+    runs it (default starts, 4 random starts, seed 0): wall and CPU time (all threads), the
+    load when measured, J and every start's outcome count."""
+    out = []
+    for net in ("SC-2", "SC-5"):
+        load = os.getloadavg()[0]
+        wall, cpu = time.perf_counter(), time.process_time()
+        res = optimize_network(net, grid, fr, "Jf", n_random=4, seed=0)
+        wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+        out.append(row(f"SQP {net} on J_f, {size} (CLI defaults: 4 random starts)", wall, 0.0,
+                       1, "≤ 30 s on 2 cores", wall <= 30.0, cpu_s=cpu, J=res.J,
+                       starts=len(res.starts), load_1min_before=load,
+                       load_1min_after=os.getloadavg()[0]))
+    return out
 
 
 def _jt_previous(grid, num, den):

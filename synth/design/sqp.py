@@ -21,6 +21,20 @@ out and only enforced (second SLSQP run) if the unconstrained optimum is unstabl
 is re-evaluated independently with :func:`synth.design.criteria.evaluate_admittance`;
 that verdict, not SLSQP's flag, decides feasibility.
 
+J_f runs use constraint generation over trims (:func:`_slsqp_active_trims`): SLSQP sees
+the J_f and stability constraints of a few active trims only, every trim is checked after
+each run and violators are added; the stored J is still the exact maximum over all
+56,000 (model, frequency) pairs and stability is checked on all 560 models.  A feasible
+J_f result is restarted from where it ended while that improves it (:func:`_polish`).
+
+SC-5's default starts on J_f: the boundary networks (:data:`SC5_BOUNDARY_NETWORKS`) are
+screened on value grids by the batched J_f and stability (:func:`_screen_network`); only
+the best :data:`SCREEN_NETWORKS` are optimised, and their optima start SC-5 (first, best
+first).  A later start whose relaxed optimum is unstable and no better than an earlier
+verified result skips its stability phase (early stop, reported in its message).
+Measured on the shipped plant (``synth optimize SC-5 --criterion Jf --method sqp``,
+2 cores, load 8.8): 20.5 s CPU, J_f = 24.8920365 (before: 174 s CPU, J_f = 24.8920403).
+
 Multi-start: the hand start (see :func:`synth.design.parameterisation.hand_start`), then
 ``n_random`` spread random starts (log-uniform within a factor ``spread`` of the generic
 start, rescaled to |Y(j·33.8)| = 6.944), drawn from ``numpy.random.default_rng(seed)``,
@@ -61,8 +75,9 @@ FD_STEP = 1e-6
 Z_BOUNDS = (math.log(1e-6), math.log(1e7))
 #: Networks whose admittances lie in SC-5's set, most on its boundary (d0 = 0, a2 = 0,
 #: a0 = 0 or d2 = 0): SC-2 … SC-4 and every other series-parallel arrangement of one
-#: spring, one damper and one inerter.  SC-5's default starts include each one's SQP
-#: optimum (from its hand start), so SC-5's J ≤ the best of them by construction.
+#: spring, one damper and one inerter.  SC-5's default J_t starts include each one's SQP
+#: optimum (from its hand start), so SC-5's J_t ≤ the best of them by construction; on
+#: J_f only the best screened ones are optimised (see :func:`_boundary_starts`).
 SC5_BOUNDARY_NETWORKS = ("SC-2", "SC-3", "SC-4", "s(c,p(k,b))", "s(k,p(c,b))", "p(k,s(c,b))",
                          "p(c,s(k,b))", "p(b,s(k,c))", "p(k,c,b)")
 
@@ -746,8 +761,10 @@ def optimize_network(network: Any, grid: ModelGrid, fr: FrequencyResponseSet | N
 
     ``network``: 'SC-1'…'SC-5', a network string, a Network or a Parameterisation.
     ``starts``: explicit start parameter dicts (default: the hand start, and for SC-5 also
-    the optima of :data:`SC5_BOUNDARY_NETWORKS`, so SC-5 is never worse than any of them:
-    a start's outcome is never worse than its feasible start point); ``n_random``
+    the optima of boundary networks — on J_t all of :data:`SC5_BOUNDARY_NETWORKS`, on J_f
+    the :data:`SCREEN_NETWORKS` best screened, listed in the result's ``screening`` — so
+    SC-5 is never worse than those: a start's outcome is never worse than its feasible
+    start point); ``n_random``
     spread random starts are added, each the best of a screened pool (``screen``
     candidates in all, default 16·n_random for J_f — screened by the cheap batched J_f —
     and 3·n_random for J_t — screened by J_t): stable candidates first, then by value.  Returns the best start whose independently
