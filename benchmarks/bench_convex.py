@@ -2,13 +2,14 @@
 
 Plants: the synthetic *test* plant on Ω = 16 rolls × 35 speeds (the CLI's
 ``--plant synthetic``) and, when present, the shipped calibrated plant (560 trims, 23
-states).  Targets (issue 7, on 2 cores): SC-5 by the convex method ≤ 10 s, degree 6
-≤ 60 s.  Rows record wall-clock medians and the process CPU time (user + sys, all
-threads) of the same calls, since the machine is shared and wall time is inflated by load.
-Baseline for SC-5: the criteria engineer's SQP (:func:`synth.design.sqp.optimize_network`
-from its hand start, ``n_random=0``, the convex method's default warm start) on the same
-problem in the same run; the cold row runs the convex method without it, the warm row
-from it.  Every row also reports J_f, the number of steps, the median
+states).  Targets (issue 7, on 2 cores): SC-5 by the convex method ≤ 10 s and never
+worse than SQP; degree 6 directly ≤ 60 s and within 0.5 % of the order curve's degree 6
+(the curve is computed only in the full run).  Rows record wall-clock medians and the
+process CPU time (user + sys, all threads) of the same calls, since the machine is shared
+and wall time is inflated by load.  Baseline for SC-5: the criteria engineer's SQP
+(:func:`synth.design.sqp.optimize_network` with its default starts, ``n_random=0``) on
+the same problem in the same run, timed once; the cold row runs the convex method without
+it, the warm row from it.  Every row also reports J_f, the number of steps, the median
 per-step solver time and the active constraint counts (the constraint-generation working
 set, out of 56,000 performance pairs).
 """
@@ -19,7 +20,8 @@ import statistics
 import time
 
 from benchmarks.timing import row
-from synth.design.convex import ConvexSettings, optimize_convex
+from synth.design.convex import optimize_convex, order_bound
+from synth.design.convex.bound import DIRECT
 from synth.design.sqp import optimize_network
 from synth.lti import PAPER_ROLLS_DEG, PAPER_SPEEDS, FrequencyResponseSet
 from synth.plant.synthetic import synthetic_grid
@@ -63,25 +65,44 @@ def run(quick: bool) -> list[dict]:
 def _rows(grid, fr, size: str, quick: bool) -> list[dict]:
     repeats = 1 if quick else 3
     rows = []
+    # SC-5's SQP (default starts: nine network optima first) takes minutes on the shipped
+    # plant; it is the J baseline of the SC-5 rows, timed once.
     t_sqp, _, cpu_sqp, sqp = _timed(
-        lambda: optimize_network("SC-5", grid, fr, "Jf", n_random=0), repeats)
+        lambda: optimize_network("SC-5", grid, fr, "Jf", n_random=0), 1)
     t_cvx, s_cvx, cpu_cvx, cvx = _timed(lambda: optimize_convex("SC-5", grid, fr, sqp=None),
                                         repeats)
     rows.append(row(f"convex SC-5 J_f (cold starts, no SQP), {size}", t_cvx, s_cvx, repeats,
-                    "≤ 10 s on 2 cores", t_cvx <= 10.0, baseline_median_s=t_sqp,
+                    "≤ 10 s on 2 cores and J ≤ J_SQP",
+                    t_cvx <= 10.0 and cvx.J <= sqp.J * (1 + 1e-9), baseline_median_s=t_sqp,
                     cpu_s=cpu_cvx, J_sqp=sqp.J, J_sqp_time_s=t_sqp, J_sqp_cpu_s=cpu_sqp,
-                    not_worse_than_sqp=cvx.J <= sqp.J, **_step_stats(cvx)))
+                    not_worse_than_sqp=cvx.J <= sqp.J * (1 + 1e-9), **_step_stats(cvx)))
     t_w, s_w, cpu_w, cvw = _timed(lambda: optimize_convex("SC-5", grid, fr, sqp=sqp), repeats)
     rows.append(row(f"convex SC-5 J_f warm-started from SQP (+ own starts), {size}", t_w, s_w,
                     repeats, "≤ 10 s and J ≤ J_SQP",
                     t_w <= 10.0 and cvw.J <= sqp.J * (1 + 1e-9),
                     baseline_median_s=t_sqp, cpu_s=cpu_w, J_sqp=sqp.J,
                     J_sqp_time_s=t_sqp, J_sqp_cpu_s=cpu_sqp, **_step_stats(cvw)))
-    settings = ConvexSettings(time_limit=55.0)
-    r6_repeats = 1 if quick else 2
-    t6, s6, cpu6, r6 = _timed(lambda: optimize_convex(None, grid, fr, order=6, settings=settings),
-                        r6_repeats)
-    rows.append(row(f"convex degree-6 PR J_f, {size}", t6, s6, r6_repeats,
-                    "≤ 60 s on 2 cores", t6 <= 60.0, baseline_median_s=None,
-                    cpu_s=cpu6, stop=r6.detail.get("stop"), **_step_stats(r6)))
+    # degree 6 directly, as `synth bound --order 6` runs it (the chain of degrees with the
+    # cheaper settings); the full run also computes the curve (the CLI's --curve: SQP SC-5
+    # and SC-2..SC-4 starts, minutes) for the J check, --quick compares with nothing
+    t6, s6, cpu6, r6 = _timed(lambda: order_bound(grid, fr, range(1, 7), **DIRECT), 1)
+    direct = r6.points[-1]
+    J_curve = None
+    if not quick:
+        J_curve = order_bound(grid, fr, range(1, 7)).points[-1]["J"]
+    good = J_curve is None or direct["J"] <= J_curve * 1.005
+    steps = direct["steps"]
+    rows.append(row(f"convex degree-6 PR J_f directly (chain 1..6, cheap settings), {size}",
+                    t6, s6, 1, "≤ 60 s on 2 cores and J ≤ 1.005 J_curve(6)",
+                    t6 <= 60.0 and good, baseline_median_s=None, cpu_s=cpu6,
+                    J=direct["J"], J_curve=J_curve,
+                    chain=[{"order": p["order"], "J": p["J"], "time_s": p["time_s"]}
+                           for p in r6.points],
+                    steps=len(steps),
+                    step_solve_median_s=(statistics.median(x["solve_s"] for x in steps)
+                                         if steps else None),
+                    active_max=max((x["active"] for x in steps), default=0),
+                    per_step=[{"solve_s": round(x["solve_s"], 4), "active": x["active"],
+                               "active_stability": x["active_stability"], "J": x["J"]}
+                              for x in steps]))
     return rows

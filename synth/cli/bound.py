@@ -18,12 +18,15 @@ EXAMPLES = """examples:
   synth bound --criterion Jf --order 2 --plant synthetic --json
   synth bound --criterion Jf --order 6 --curve --plant synthetic      # n = 1 … 6
   synth bound --criterion Jf --order 6 --curve --json                 # the shipped plant
+  synth bound --criterion Jf --order 6 --json                         # degree 6 directly
 
 Every degree n starts from the best degree-(n-1) design (so the curve never rises), the
 optimised SC-2..SC-4 admittances (convex, warm-started from SQP) and the SQP SC-5 (whose
-starts include the 3-element networks' optima; n >= 2; both skipped with --quick),
-the small networks with their boundary structures (poles/zeros at 0 and infinity) and
-seeded random positive-real starts.  The curve is a sequence of UPPER bounds on the best
+starts include the 3-element networks' optima; n >= 2; both skipped with --quick and
+in the direct run without --curve unless --full), the small networks' optimised element
+values (their boundary structures: poles/zeros at 0 and infinity) and seeded random
+positive-real starts.  The direct run (no --curve) climbs the same chain of degrees with
+2 generated starts per degree and reports each degree's J under "chain".  The curve is a sequence of UPPER bounds on the best
 J_f of any passive network of degree <= n (verified designs); no lower bound is claimed.
 """
 
@@ -42,8 +45,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="report every degree 1 … N, not only N")
     parser.add_argument("--quick", action="store_true",
                         help="skip the optimised SC-2..SC-4 and SQP SC-5 starts (faster, may end higher)")
-    parser.add_argument("--restarts", type=int, default=3,
-                        help="generated starts kept after screening, minus one (default 3)")
+    parser.add_argument("--full", action="store_true",
+                        help="without --curve: use the curve's starts (SQP SC-5, SC-2..SC-4) "
+                             "instead of the direct run's cheaper chain")
+    parser.add_argument("--restarts", type=int, default=None,
+                        help="generated starts kept after screening, minus one (default 3 "
+                             "for --curve/--full, 1 for the direct run)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the random PR starts")
     parser.add_argument("--gamma", type=float, default=GAMMA)
     parser.add_argument("--road", default="wheelbase", choices=ROADS)
@@ -61,13 +68,22 @@ def bound_command(args: argparse.Namespace) -> dict:
     from synth.design.convex import order_bound
 
     grid, fr = load_plant(args.plant)
-    orders = range(1, args.order + 1) if args.curve else [args.order]
-    quick = {"sqp": None, "network_optima": ()} if args.quick else {}
-    curve = order_bound(grid, fr, orders, gamma=args.gamma, road=args.road,
-                        restarts=args.restarts, seed=args.seed, **quick)
+    # The direct run climbs the same chain of degrees 1 … N (each from the embedded lower
+    # optimum, the small networks' polished optima and screened starts) with cheaper
+    # settings: no SQP SC-5 / SC-2..SC-4 starts and 2 generated starts per degree.
+    from synth.design.convex.bound import DIRECT
+    direct = not args.curve and not args.full
+    quick = {"sqp": None, "network_optima": ()} if (args.quick or direct) else {}
+    restarts = args.restarts if args.restarts is not None else (
+        DIRECT["restarts"] if direct else 3)
+    curve = order_bound(grid, fr, range(1, args.order + 1), gamma=args.gamma,
+                        road=args.road, restarts=restarts, seed=args.seed, **quick)
     points = [_point(p) for p in curve.points]
     if not args.curve:
-        return {**points[-1], "upper_bound_only": True, "notes": curve.notes}
+        chain = [{"order": p["order"], "J": p["J"], "time_s": p["time_s"]} for p in points]
+        return {**points[-1], "chain": chain, "total_time_s": curve.time_s,
+                "settings": {"restarts": restarts, "sqp_and_network_starts": not quick},
+                "upper_bound_only": True, "notes": curve.notes}
     return {"points": points, "saturates_at": curve.saturates_at, "time_s": curve.time_s,
             "upper_bounds_only": True, "notes": curve.notes}
 

@@ -41,3 +41,20 @@ def test_optimize_convex_dispatch_same_json_keys(capsys):
     assert code == 0
     assert {"network", "params", "J", "worst", "starts", "numerator", "denominator"} <= set(out)
     assert out["stable"] is True
+
+
+def test_bound_direct_run_reports_its_chain_of_degrees(capsys, grid, fr):
+    """Without --curve, degree N is reached through degrees 1 … N with the direct
+    settings (no SQP starts); the chain is reported, never rises, and ends at the result."""
+    from synth.design.convex.bound import DIRECT
+    code, out = _run(capsys, ["bound", "--criterion", "Jf", "--order", "2",
+                              "--plant", "synthetic:small", "--json"])
+    assert code == 0
+    assert [p["order"] for p in out["chain"]] == [1, 2]
+    Js = [p["J"] for p in out["chain"]]
+    assert Js[1] <= Js[0] * (1 + 1e-9) and Js[-1] == out["J"]
+    assert out["settings"] == {"restarts": DIRECT["restarts"], "sqp_and_network_starts": False}
+    assert len(out["step_solve_s"]) == len(out["active"]) == out["steps"]
+    ev = evaluate_admittance(np.array(out["numerator"]), np.array(out["denominator"]), None,
+                             grid, fr, "Jf")
+    assert ev.stable and ev.J == pytest.approx(out["J"], rel=1e-9)

@@ -307,11 +307,19 @@ def with_sqp_comparison(result: "ConvexResult", sqp_info: dict | None) -> "Conve
 
 
 def generated_starts(family: Family, grid: ModelGrid, fr: FrequencyResponseSet, prob: Any,
-                     gamma: float, road: str, restarts: int, seed: int
+                     gamma: float, road: str, restarts: int, seed: int,
+                     cache: dict | None = None
                      ) -> tuple[list[tuple[np.ndarray, np.ndarray]], str]:
     """The method's own starts (see :func:`optimize_convex`) and a sentence saying what
-    was tried (for the error message when none stabilises)."""
-    scan = damper_scan(grid, fr, gamma, road)
+    was tried (for the error message when none stabilises).
+
+    ``cache``: a dictionary shared by calls on the same plant (the order curve's degrees):
+    the damper scan and the polished small networks (whose degree is at most 2) are
+    computed once and re-embedded in each degree."""
+    cache = {} if cache is None else cache
+    if "scan" not in cache:
+        cache["scan"] = damper_scan(grid, fr, gamma, road)
+    scan = cache["scan"]
     c = scan.c if np.isfinite(scan.c) else float(np.sqrt(np.prod(scan.c_range)))
     words = (f"the damper scan ({scan.tried} dampers, c in {scan.c_range[0]:.3g} … "
              f"{scan.c_range[1]:.3g} N·m·s/rad: "
@@ -335,9 +343,14 @@ def generated_starts(family: Family, grid: ModelGrid, fr: FrequencyResponseSet, 
                               sizes=np.geomspace(0.5, 2.0, 5))
     # the small networks' own optima first (they reach the basins next to the boundary
     # structures; see polish_network_starts), then diverse screened candidates
-    polished, plog = polish_network_starts(grid, fr, nets, restarts + 1, family.degree,
+    key = ("polished", min(family.degree, 2), restarts)
+    if key not in cache:
+        cache[key] = polish_network_starts(grid, fr, nets, restarts + 1, family.degree,
                                            prob.omega_s, gamma, road,
                                            networks=max(3, restarts + 1))
+    polished, plog = cache[key]
+    polished = [replace(p, num=a, den=b) for p in polished
+                for a, b in [embed(p.num, p.den, family.degree, prob.omega_s, False)]]
     cands += nets
     cands += [Start(*embed(n, d, family.degree, prob.omega_s, False), f"notch {i}", "notch")
               for i, (n, d) in enumerate(family.spread_members(c, prob.omega_s))]

@@ -61,7 +61,12 @@ from synth.design.criteria import GAMMA
 from synth.errors import InfeasibleError
 from synth.lti import FrequencyResponseSet, ModelGrid
 
-__all__ = ["OrderCurve", "order_bound", "pad_with_factor"]
+__all__ = ["OrderCurve", "order_bound", "pad_with_factor", "DIRECT"]
+
+#: Settings of the direct degree-n run (``synth bound --order N`` without ``--curve``): the
+#: same chain of degrees 1 … N, without the SQP SC-5 and SC-2 … SC-4 starts (minutes of
+#: SQP on the shipped plant) and with 2 generated starts per degree.
+DIRECT = {"sqp": None, "network_optima": (), "restarts": 1}
 
 
 @dataclass(frozen=True)
@@ -127,6 +132,7 @@ def order_bound(grid: ModelGrid, fr: FrequencyResponseSet, orders: Iterable[int]
     extra = [as_admittance(s) for s in starts]
     points, notes = [], []
     best_J = scan.J
+    cache: dict = {"scan": scan}       # damper scan and polished networks, computed once
     for n in range(1, wanted[-1] + 1):
         family = pr_family(n)
         prob = problem_for(grid, fr, family, gamma, road, settings)
@@ -139,7 +145,7 @@ def order_bound(grid: ModelGrid, fr: FrequencyResponseSet, orders: Iterable[int]
         forced += [embed(a, b, n, omega_s, True) for a, b in extra
                    if mcmillan_degree(a, b) <= n]
         generated, tried = generated_starts(family, grid, fr, prob, gamma, road, restarts,
-                                            seed + n)
+                                            seed + n, cache)
         try:
             res = best_of_runs(family, grid, fr, forced + generated, gamma, road, settings,
                                prob, time.perf_counter(), always=len(forced))
