@@ -218,9 +218,13 @@ def optimize_convex(network: Any = None, grid: ModelGrid | None = None,
       fixed structures the study's hand design and spread members (all 18 screened,
       ``restarts`` + 1 kept, default 17); for the PR family the small networks of
       :mod:`synth.design.convex.starts` at spread corners (boundary structures: poles
-      and zeros at 0 and ∞), seeded random PR starts (``seed``) and, for degree 2,
-      notch-like biquadratics — screened by :func:`~synth.design.convex.starts.
-      pick_starts` to ``restarts`` + 1 diverse stabilising ones (default 6).
+      and zeros at 0 and ∞) — the best few with their element values optimised first
+      (:func:`~synth.design.convex.starts.polish_network_starts`: batched J_f, checked
+      by eigenvalues; this is what takes a cold SC-5 run on the shipped plant to the
+      SQP optimum's basin, 24.09 instead of 25.69) —, seeded random PR starts
+      (``seed``) and, for degree 2, notch-like biquadratics — the polished networks
+      first, then screened by :func:`~synth.design.convex.starts.pick_starts`, to
+      ``restarts`` + 1 stabilising ones (default 3).
 
     Every start runs ``settings.screen_steps`` steps and the ``settings.keep`` best continue
     to convergence (the given and SQP starts always continue); since no run increases

@@ -16,6 +16,11 @@ produces candidate starts that cover the closure of the PR set of degree ≤ n:
 * :func:`embed` — a lower-degree start written in degree n, either as is (zero-padded:
   a boundary point) or with cancelling factors (s + a ω_s)/(s + a ω_s) (an interior point).
 
+:func:`polish_network_starts` optimises the small networks' element values (batched J_f,
+a compass search in log values, stability on sentinel trims that grow by constraint
+generation, every result checked on the whole grid): their optima are the starts that
+reach the basins next to the boundary structures.
+
 :func:`pick_starts` screens candidates cheaply and keeps them diverse: J_f of every
 candidate in one batched call (:func:`synth.design.criteria.jf_from_response`), then,
 group by group (one group per network structure / source) in order of the groups' best
