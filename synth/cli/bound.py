@@ -76,13 +76,15 @@ def bound_command(args: argparse.Namespace) -> dict:
     quick = {"sqp": None, "network_optima": ()} if (args.quick or direct) else {}
     restarts = args.restarts if args.restarts is not None else (
         DIRECT["restarts"] if direct else 3)
+    keep = {"keep": DIRECT["keep"]} if direct else {}
     curve = order_bound(grid, fr, range(1, args.order + 1), gamma=args.gamma,
-                        road=args.road, restarts=restarts, seed=args.seed, **quick)
+                        road=args.road, restarts=restarts, seed=args.seed, **quick, **keep)
     points = [_point(p) for p in curve.points]
     if not args.curve:
         chain = [{"order": p["order"], "J": p["J"], "time_s": p["time_s"]} for p in points]
         return {**points[-1], "chain": chain, "total_time_s": curve.time_s,
-                "settings": {"restarts": restarts, "sqp_and_network_starts": not quick},
+                "settings": {"restarts": restarts, "sqp_and_network_starts": not quick,
+                             "keep": keep.get("keep", 4)},
                 "upper_bound_only": True, "notes": curve.notes}
     return {"points": points, "saturates_at": curve.saturates_at, "time_s": curve.time_s,
             "upper_bounds_only": True, "notes": curve.notes}

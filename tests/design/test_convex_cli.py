@@ -53,7 +53,8 @@ def test_bound_direct_run_reports_its_chain_of_degrees(capsys, grid, fr):
     assert [p["order"] for p in out["chain"]] == [1, 2]
     Js = [p["J"] for p in out["chain"]]
     assert Js[1] <= Js[0] * (1 + 1e-9) and Js[-1] == out["J"]
-    assert out["settings"] == {"restarts": DIRECT["restarts"], "sqp_and_network_starts": False}
+    assert out["settings"] == {"restarts": DIRECT["restarts"], "sqp_and_network_starts": False,
+                               "keep": DIRECT["keep"]}
     assert len(out["step_solve_s"]) == len(out["active"]) == out["steps"]
     ev = evaluate_admittance(np.array(out["numerator"]), np.array(out["denominator"]), None,
                              grid, fr, "Jf")

@@ -65,8 +65,9 @@ __all__ = ["OrderCurve", "order_bound", "pad_with_factor", "DIRECT"]
 
 #: Settings of the direct degree-n run (``synth bound --order N`` without ``--curve``): the
 #: same chain of degrees 1 … N, without the SQP SC-5 and SC-2 … SC-4 starts (minutes of
-#: SQP on the shipped plant) and with 2 generated starts per degree.
-DIRECT = {"sqp": None, "network_optima": (), "restarts": 1}
+#: SQP on the shipped plant), with 2 generated starts per degree and only the best of them
+#: after screening run on (the continuation starts always run to convergence).
+DIRECT = {"sqp": None, "network_optima": (), "restarts": 1, "keep": 1}
 
 
 @dataclass(frozen=True)
@@ -95,7 +96,7 @@ def order_bound(grid: ModelGrid, fr: FrequencyResponseSet, orders: Iterable[int]
                 settings: ConvexSettings | None = None, restarts: int = 3,
                 starts: Sequence[Any] = (), saturation_tol: float = 1e-3,
                 sqp: Any = "auto", network_optima: Sequence[str] = ("SC-2", "SC-3", "SC-4"),
-                seed: int = 0) -> OrderCurve:
+                seed: int = 0, keep: int = 4) -> OrderCurve:
     """Best J_f over PR admittances of degree ≤ n for every n in ``orders`` (ascending).
 
     Lower orders needed for the continuation are computed too (from degree 0, the best
@@ -111,7 +112,8 @@ def order_bound(grid: ModelGrid, fr: FrequencyResponseSet, orders: Iterable[int]
     on the shipped plant); "hand" from SC-5's hand start alone; None skips it); plus
     ``restarts`` + 1
     screened generated starts (:func:`synth.design.convex.generated_starts`: damper,
-    small networks with their boundary structures, random PR starts).
+    small networks with their boundary structures, random PR starts), of which the
+    ``keep`` best after screening run to convergence besides the forced ones.
     """
     from synth.design.convex import (
         best_of_runs, damper_scan, generated_starts, optimize_convex, sqp_warm_start,
@@ -121,7 +123,7 @@ def order_bound(grid: ModelGrid, fr: FrequencyResponseSet, orders: Iterable[int]
     settings = settings or ConvexSettings()
     # keep 4 after screening besides the forced starts: a continuation start screens best
     # but can be stuck at the previous order's optimum, while another reaches a better basin
-    settings = replace(settings, keep=max(settings.keep, 4))
+    settings = replace(settings, keep=max(settings.keep, keep))
     wanted = sorted(set(int(n) for n in orders))
     if not wanted or wanted[0] < 1:
         raise InfeasibleError("orders must be positive integers")
