@@ -119,6 +119,10 @@ RESONANCE_NUDGE = 0.01
 DISTINCT_FACTOR = 1.5
 #: Stability-stage budget when the family has parent starts.
 WARM_CONSTRAINED = 4
+#: MAX_FAILURES when every parent family was searched and none has a stable design
+#: (on the shipped plant the spring–inerter families: 40 of the 384 of ≤ 5 elements,
+#: 4–8 s of CPU each under the general budget, never stable).
+UNSTABLE_LINEAGE_FAILURES = 1
 #: Values screened for a parent start's removed element: its admittance at
 #: MATCH_FREQUENCY is the network's there times 10^d for these d (towards the element's
 #: limit, the last ones being nearly the parent itself) — besides the limit itself.
@@ -395,7 +399,10 @@ def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyRe
     parent families' optima mapped onto this network (:func:`parent_starts`); with them
     the stability stage is spent on at most ``WARM_CONSTRAINED`` deferred starts besides
     the parents' own, and the best stable parent design at its limit is the first
-    "best" (so the result is never worse than it).  Returns the best stable design found, re-evaluated
+    "best" (so the result is never worse than it).  Entries with no values are parents
+    without a stable design: when all are, the stability stage gives up after
+    ``UNSTABLE_LINEAGE_FAILURES`` failed starts.  Returns the best stable design found,
+    re-evaluated
     exactly on the whole grid (``stable=False`` and ``J=inf`` when no start gives a
     design stable at every trim).
     """
@@ -467,8 +474,11 @@ def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyRe
     deferred.sort(key=lambda d: d[:2])
     failures = 0
     budget = WARM_CONSTRAINED if limits or warm else MAX_CONSTRAINED
+    # parents all tried and none stable: a child rarely differs (one element more)
+    doomed = bool(warm_starts) and not any(values for _, values in warm_starts)
+    max_failures = UNSTABLE_LINEAGE_FAILURES if doomed else MAX_FAILURES
     for score, _, label, z, z0 in deferred[:budget]:
-        if best is None and failures >= MAX_FAILURES:
+        if best is None and failures >= max_failures:
             break                         # nothing stabilises: a lossless network, typically
         failed = run(label, z, score, True)["status"].startswith("unstable")
         if failed and best is None:

@@ -380,14 +380,16 @@ def _size_waves(pending: Sequence[Task], store: ResultStore, scope: Scope,
             yield by_size[size]
             continue
         stored = {r.family_key: r for r in store.results(scope, role=None)
-                  if r.status == "ok" and r.family_key in planned and r.role == "search"}
+                  if r.family_key in planned and r.role == "search"}
         yield [replace(t, warm=parent_warm_starts(t, stored)) for t in by_size[size]]
 
 
 def parent_warm_starts(task: Task, stored: Mapping[str, ResultRecord]) -> tuple:
     """The ``Task.warm`` of ``task``: for each reduction of its network
     (:func:`synth.search.parents.reductions`) whose family has a stored result of
-    matching topology, that optimum mapped onto ``task``'s elements (duplicates once)."""
+    matching topology, that optimum mapped onto ``task``'s elements (duplicates once);
+    a parent stored without a stable design gives ``(key, ())`` (no start, but the
+    optimiser learns that it was tried)."""
     from topologies import canonical_key
 
     if task.role != "search" or task.network == NO_NETWORK or task.network.startswith("{"):
@@ -396,6 +398,11 @@ def parent_warm_starts(task: Task, stored: Mapping[str, ResultRecord]) -> tuple:
     for red in reductions(parse(task.network)):
         record = stored.get(canonical_key(red.network))
         if record is None:
+            continue
+        if record.status != "ok":
+            item = (record.family_key, ())
+            if item not in out:
+                out.append(item)
             continue
         values = red.child_values(record.params, parse(record.network))
         if values is None:

@@ -178,3 +178,37 @@ def test_quick_paper_search_finds_the_p_k_s_c_b_optimum(tmp_path):
 
     assert best(True) == pytest.approx(24.892, rel=2e-4)
     assert best(False) > 24.892 * 1.01
+
+
+def _stability_stages(result) -> int:
+    return sum("(stability stage)" in s["label"] or "from its start" in s["label"]
+               for s in result["starts"])
+
+
+def test_all_parents_unstable_shortens_the_stability_stage(small):
+    """A spring–inerter network whose parents were all searched without a stable design
+    gives up after one failed stability start (three without that knowledge)."""
+    grid, fr = small
+    kw = dict(criterion="Jf", seed=1, n_starts=4, max_iter=30)
+    alone = optimize_active_set(parse("s(k1,p(k2,b))"), grid, fr, **kw)
+    told = optimize_active_set(parse("s(k1,p(k2,b))"), grid, fr, **kw,
+                               warm_starts=[("sp:p(k,b)", {}), ("sp:k", {})])
+    assert not alone["stable"] and not told["stable"]
+    assert _stability_stages(alone) == 6 and _stability_stages(told) == 2
+
+
+def test_runner_tells_a_child_which_parents_found_nothing_stable(tmp_path, small):
+    grid, fr = small
+    spec = SearchSpec(max_elements=2, kinds="kb", n_starts=1, max_iter=20, references=False)
+    families = list(enumerate_families(spec))
+    summary = run_search(spec, grid, tmp_path / "u.sqlite", fr=fr, engine="serial",
+                         families=families, progress=False)
+    with ResultStore(tmp_path / "u.sqlite") as store:
+        records = {r.family_key: r for r in store.results(summary.scope, role=None)}
+        from synth.search.runner import parent_warm_starts, search_tasks
+
+        task = next(t for t in search_tasks(spec, families) if t.key == "sp:p(k,b)")
+        warm = parent_warm_starts(task, records)
+    assert records["sp:k"].status == records["sp:b"].status == "unstable"
+    assert sorted(warm) == [("sp:b", ()), ("sp:k", ())]
+    assert _stability_stages(records["sp:p(k,b)"].detail) <= 2
