@@ -40,8 +40,9 @@ solved on a small *active set* of trims and checked on the whole grid:
    also gives the removed element at the ``WARM_KEEP`` best of ``WARM_DECADES`` (by J_f
    screening); that start goes straight into the stability stage (it is next to a
    stable design; J_f alone runs from there to |Y| → ∞) and takes pass 1 like any
-   other.  With parent starts the second pass resumes at most ``WARM_CONSTRAINED``
-   deferred starts (the stability stage is where the time goes).
+   other (its stability stage is not repeated in the second pass).  With parent starts
+   the second pass resumes at most ``WARM_CONSTRAINED`` deferred starts (the stability
+   stage is where the time goes).
 6. **Compiled admittance** — the optimiser works on :func:`synth.search.compiled.fast_target`
    (the network's polynomials as monomial sums; ``Network.admittance`` was 46 % of the
    CPU time of the stability stage); the stored verdict uses ``Network.admittance``.
@@ -118,7 +119,7 @@ RESONANCE_NUDGE = 0.01
 #: Two starts closer than this factor in every value are the same start.
 DISTINCT_FACTOR = 1.5
 #: Stability-stage budget when the family has parent starts.
-WARM_CONSTRAINED = 4
+WARM_CONSTRAINED = 2
 #: MAX_FAILURES when every parent family was searched and none has a stable design
 #: (on the shipped plant the spring–inerter families: 40 of the 384 of ≤ 5 elements,
 #: 4–8 s of CPU each under the general budget, never stable).
@@ -463,9 +464,10 @@ def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyRe
         run(label, z0, score, True)
     # pass 1: J_f alone (eigenvalues only in the full checks); unstable optima wait
     deferred = []
+    parents = {id(z0) for _, z0, _ in warm}
     for label, z0, score in starts:
         out = run(label, z0, score, False)
-        if out["status"] == "deferred":
+        if out["status"] == "deferred" and id(z0) not in parents:  # parents' had theirs
             # resumed from the unstable J_f optimum (next to the stability boundary, in
             # the measured families the better place), from the start if that fails
             deferred.append((score, len(deferred), label, out["z"], z0))
