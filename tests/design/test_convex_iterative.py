@@ -204,3 +204,25 @@ def test_structured_start_outside_family_is_refused(grid, fr):
     with pytest.raises(InfeasibleError, match="not a member"):
         run_structured(grid, fr, fam, ([10.0, 50.0, 1000.0], [1.0, 20.0, 625.0]), prob,
                        FAST)
+
+
+def test_a_run_failing_verification_gives_way_to_the_next(grid, fr, monkeypatch):
+    """If the best run's end fails the criteria module's re-check (a marginal mode on the
+    axis can flip between two eigenvalue computations), the next verified run is returned
+    and the failure is recorded; before, the whole optimisation raised."""
+    import synth.design.convex as convex
+    real = convex.verified_result
+    calls = []
+
+    def first_fails(family, grid_, fr_, run, *args):
+        calls.append(run.J)
+        if len(calls) == 1:
+            raise InfeasibleError("internal error: the convex result is not stable (test)")
+        return real(family, grid_, fr_, run, *args)
+
+    monkeypatch.setattr(convex, "verified_result", first_fails)
+    res = optimize_convex("SC-5", grid, fr, restarts=2, sqp=None,
+                          settings=ConvexSettings(max_steps=6, keep=2))
+    assert len(calls) == 2 and calls[0] <= calls[1] and res.J == pytest.approx(calls[1])
+    assert "failed verification" in res.detail["verification_failures"][0]
+    _check_design(res, grid, fr)

@@ -441,8 +441,21 @@ def best_of_runs(family: Family, grid: ModelGrid, fr: FrequencyResponseSet,
             run = _chain(run, polish)
         log[i].update(J=run.J, steps=len(run.steps), time_s=run.time_s, stop=run.stop_reason)
         finals.append(run)
-    best = min(finals, key=lambda r: r.J)
-    return verified_result(family, grid, fr, best, gamma, road, log, time.perf_counter() - t0)
+    # the best run that passes verification; a run whose end the criteria module finds
+    # (marginally) unstable is logged and the next one is taken — the chosen result is
+    # always the verified one, never the failed one
+    failures = []
+    for run in sorted(finals, key=lambda r: r.J):
+        try:
+            result = verified_result(family, grid, fr, run, gamma, road, log,
+                                     time.perf_counter() - t0)
+        except InfeasibleError as exc:
+            failures.append(f"a run ending at J_f {run.J:.6g} failed verification: {exc}")
+            continue
+        if failures:
+            result = replace(result, detail={**result.detail, "verification_failures": failures})
+        return result
+    raise InfeasibleError("; ".join(failures))
 
 
 def _chain(first: ConvexRun, second: ConvexRun) -> ConvexRun:

@@ -600,6 +600,9 @@ def _line_search(grid: ModelGrid, prob: Problem, lin: Linearisation, sol: tuple 
     for _ in range(settings.max_halvings + 1):
         n = lin.n + alpha * (sol[0] - lin.n)
         d = lin.d + alpha * (sol[1] - lin.d)
+        # round-off negatives are clipped as _admissible clips them: the accepted point
+        # is exactly the one whose PR test and eigenvalues were checked
+        n, d = np.maximum(n, 0.0), np.maximum(d, 0.0)
         if float(prob.ratios(n, d).max()) <= lin.J * (1 + 1e-12) and \
                 _admissible(grid, prob, n, d)[0]:
             return (n, d), alpha
