@@ -71,7 +71,8 @@ def prepare_output(out: Path) -> None:
 
 def cpu_now() -> float:
     """CPU seconds (user + system) used so far by this process (all threads) and by its
-    terminated, waited-for children (the search's worker processes once shut down)."""
+    terminated, waited-for children.  Pool workers started by a fork server are the fork
+    server's children, not ours, so the search's workers are not counted."""
     own = resource.getrusage(resource.RUSAGE_SELF)
     kids = resource.getrusage(resource.RUSAGE_CHILDREN)
     return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
@@ -136,8 +137,9 @@ def timing_table(times: SectionTimes, titles: dict[str, str], load_start: float)
                  max(times.load.values(), default=load_start)])
     return Table("timings", "Run time of each section",
                  ["section", "wall time (s)", "CPU time (s)", "load average at the end"], rows,
-                 note=f"CPU time: user + system of this process and of its finished worker "
-                      f"processes; a CPU time above the wall time means parallel work. Load "
+                 note=f"CPU time: user + system of this process and of the child processes "
+                      f"it has waited for; the search's pool workers run under a fork server "
+                      f"and are not counted (the search's CPU time is its workers'). Load "
                       f"average: the 1-minute load of the machine ({fmt(os.cpu_count())} "
                       f"CPU(s)) when the section ended; {fmt(load_start)} when the run "
                       f"started; the total row shows the highest. Wall times grow with load, "
