@@ -147,11 +147,33 @@ def closed_loop_matrices(grid: ModelGrid, num: np.ndarray, den: np.ndarray) -> n
     return out
 
 
+#: Fastest compensator pole (rad/s) up to which the unbalanced Hessenberg path is trusted.
+#: Above it the observer-companion realisation carries entries many decades above the
+#: balanced plant's and the QR iteration loses the plant's modes: measured on the shipped
+#: plant, |ΔRe λ| ≤ 1e-8 up to 1e4 rad/s, 1e-7 near 1e6, and at 4e7 rad/s (a 1e-5 kg·m²
+#: inerter in series with a 403 N·m·s/rad damper, beside 1e7 N·m/rad springs) an unstable
+#: mode of Re +3.8 1/s at 14 rad/s was reported as stable.  Such compensators take
+#: LAPACK's balanced general eigensolver (dgeev) instead.
+STIFF_POLE = 1e4
+
+
+def is_stiff(num: np.ndarray, den: np.ndarray) -> bool:
+    """True if Y = num/den has a pole faster than :data:`STIFF_POLE` rad/s."""
+    den = trim_leading(as_coefficients(den, "denominator"))
+    if den.size < 2:
+        return False
+    return bool(np.max(np.abs(np.roots(den))) > STIFF_POLE)
+
+
 def closed_loop_eigenvalues(grid: ModelGrid, num: np.ndarray, den: np.ndarray) -> np.ndarray:
     """Closed-loop eigenvalues (rad/s), shape (n_models, n_comp + n_states), batched.
 
-    Computed from the Hessenberg form (:func:`closed_loop_hessenberg`, dhseqr); the order
-    of the eigenvalues within a model is LAPACK's, not that of the physical states."""
+    Computed from the Hessenberg form (:func:`closed_loop_hessenberg`, dhseqr), or, for a
+    compensator with a pole faster than :data:`STIFF_POLE`, by the balanced general
+    eigensolver; the order of the eigenvalues within a model is LAPACK's, not that of
+    the physical states."""
+    if is_stiff(num, den):
+        return np.linalg.eigvals(closed_loop_matrices(grid, num, den))
     return hessenberg_eigenvalues(closed_loop_hessenberg(grid, num, den))
 
 

@@ -167,3 +167,43 @@ def test_thread_count_does_not_change_a_bit(monkeypatch):
     assert closed_loop.eig_threads() == 1
     monkeypatch.setenv("SYNTH_EIG_THREADS", "2")
     assert closed_loop.eig_threads() == 2
+
+
+# -- stiff compensators ------------------------------------------------------------------
+# The search once stored p(c1,s(c2,p(k,s(c3,b)))) with 1e7 N·m/rad and N·m·s/rad at their
+# bounds and a 1e-5 kg·m² inerter (J_f 0.0075, a steering lock) as stable: the unbalanced
+# Hessenberg QR lost an unstable mode at 45 deg, 75 m/s.
+STIFF_LOCK = ("p(c1,s(c2,p(k,s(c3,b))))",
+              {"b": 1.0310120231513645e-05, "c1": 5.484665782343047, "c2": 1e7,
+               "c3": 403.1905187821699, "k": 1e7})
+
+
+def test_stiff_compensator_keeps_the_unstable_mode_python_control_finds():
+    from synth.design.closed_loop import STIFF_POLE, is_stiff
+    from synth.design.criteria import stability
+    from synth.design.plant_source import load_plant
+
+    grid, _ = load_plant(None)
+    i = int(np.flatnonzero((grid.roll_deg == 45.0) & (grid.speed == 75.0))[0])
+    num, den = parse(STIFF_LOCK[0]).admittance(STIFF_LOCK[1])
+    assert is_stiff(num, den) and np.max(np.abs(np.roots(den))) > STIFF_POLE
+    m = grid.model(i)
+    # independent: python-control's feedback of the steer-rate plant with Y, sign -1
+    rate = control.ss(m.A, m.B[:, :1], m.C[:1, :] @ m.A, m.C[:1, :] @ m.B[:, :1])
+    reference = np.linalg.eigvals(control.feedback(rate, control.ss(control.tf(num, den))).A)
+    ours = closed_loop_eigenvalues(grid, num, den)[i]
+
+    def worst(ev):
+        return ev[np.abs(ev.imag) > 1][np.argmax(ev[np.abs(ev.imag) > 1].real)]
+    # both ≈ 3.79 + 14.27j 1/s; 1e-6 relative: balanced dgeev on two realisations
+    assert worst(reference).real > 3.0
+    assert abs(worst(ours) - worst(reference)) <= 1e-6 * abs(worst(reference))
+    verdict = stability(grid, num, den)
+    assert not verdict.stable and verdict.worst_real_part > 3.0
+
+
+def test_ordinary_compensators_are_not_stiff():
+    from synth.design.closed_loop import is_stiff
+    for text, values in (("c", {"c": 6.944}), ("s(k,c,b)", {"k": 958.2, "c": 9.577, "b": 0.4358}),
+                         ("p(k,s(c,b))", {"k": 400.0, "c": 9.0, "b": 0.5})):
+        assert not is_stiff(*parse(text).admittance(values))
