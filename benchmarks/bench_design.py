@@ -18,9 +18,7 @@ import control
 import numpy as np
 
 from benchmarks.timing import cpu_median, measure, row
-from synth.design.closed_loop import (
-    EIG_THREADS, closed_loop_hessenberg, closed_loop_matrices, hessenberg_eigenvalues,
-)
+from synth.design.closed_loop import EIG_THREADS, closed_loop_matrices
 from synth.design.criteria import GAMMA, jf_from_response, jt, jt_from_eigenvalues
 from synth.design.sqp import optimize_network
 from synth.lti import PAPER_ROLLS_DEG, PAPER_SPEEDS, FrequencyResponseSet
@@ -155,16 +153,26 @@ def _jt_rows(grid, num, den, size, repeats, python_control_s=None) -> list[dict]
     out = []
     for threads in (EIG_THREADS, 1):
         def run_jt(threads=threads):
-            ev = hessenberg_eigenvalues(closed_loop_hessenberg(grid, num, den), threads)
-            return jt_from_eigenvalues(ev, grid)
+            # the public jt() (its stiff-compensator check included), on `threads` threads
+            saved = os.environ.get("SYNTH_EIG_THREADS")
+            os.environ["SYNTH_EIG_THREADS"] = str(threads)
+            try:
+                return jt(grid, num, den)
+            finally:
+                if saved is None:
+                    os.environ.pop("SYNTH_EIG_THREADS")
+                else:
+                    os.environ["SYNTH_EIG_THREADS"] = saved
         t, spread = measure(run_jt, repeats)
         extra = {"threads": threads, "cpu_s": cpu_median(run_jt, repeats), "baseline_cpu_s": base_cpu,
                  "load_1min": os.getloadavg()[0]}
         if python_control_s is not None:
             extra["python_control_s"] = python_control_s
+        # the target is the 2-core runner's; one thread is recorded for single-core users
+        target, met = (("≤ 30 ms", t <= 0.03) if threads == EIG_THREADS else
+                       ("informational (one thread; the 30 ms target is for the 2-core runner)", True))
         out.append(row(f"J_t (Hessenberg eigenvalues, {threads} thread(s)) vs previous eigvals, "
-                       f"SC-3, {size}", t, spread, repeats, "≤ 30 ms", t <= 0.03, base,
-                       **extra))
+                       f"SC-3, {size}", t, spread, repeats, target, met, base, **extra))
         if EIG_THREADS == 1:
             break
     return out
