@@ -198,7 +198,7 @@ def plot_j_against_elements(ranked: list[dict[str, Any]], references: dict[str, 
         ax.step([p["order"] for p in curve], [p["J"] for p in curve], where="post", color="k",
                 ls=":", lw=1.2, label="order-n curve (PR, degree ≤ n; x = n)")
     ax.set_xlabel("number of elements")
-    ax.set_ylabel(scope.criterion)
+    ax.set_ylabel(f"{scope.criterion} (dimensionless)")
     ax.xaxis.get_major_locator().set_params(integer=True)
     ax.set_title(f"{scope.criterion} against element count (plant {scope.plant_version})",
                  fontsize=9)

@@ -22,6 +22,20 @@ TITLE = "Topology search"
 BEAT_RTOL = 1e-4
 
 
+def _redraw_with_this_runs_references(report: dict, refs: dict, ctx: PaperContext) -> None:
+    """The search ran without references (they are this run's Table 4 and order-n curve):
+    draw SC-1 … SC-5 and the curve onto its J-against-element-count plot."""
+    from synth.search.report import plot_j_against_elements
+    from synth.search.store import Scope
+
+    curve = ctx.results.get("convex", {}).get("order_curve", {}).get("points", [])
+    scope = Scope(**report["scope"])
+    plot_j_against_elements(report["results"], {n: {"J": J} for n, J in refs.items()
+                                                 if J is not None},
+                            Path(report["plot"]), scope,
+                            [{"order": p["order"], "J": p.get("J")} for p in curve])
+
+
 def run(ctx: PaperContext) -> str:
     from synth.search import SearchSpec, build_report, run_search
 
@@ -34,10 +48,12 @@ def run(ctx: PaperContext) -> str:
         store = Path(tmp) / "search.sqlite"
         summary = run_search(spec, ctx.grid, store, engine="local" if s.search_jobs > 1 else "serial",
                              jobs=s.search_jobs, progress=False, fr=ctx.fr)
-        report = build_report(store, top=10, out_dir=out, winners=3)
+        report = build_report(store, top=10**9, out_dir=out, winners=3)
     refs = {name: e.get("Jf", {}).get("J")
             for name, e in ctx.results.get("optimised", {}).get("networks", {}).items()}
-    ranked = report["results"]
+    if report.get("plot"):
+        _redraw_with_this_runs_references(report, refs, ctx)
+    ranked = report["results"][:10]
     rows = [[r["rank"], f"`{r['network']}`", r["element_count"], r["J"], r["worst"].get("roll_deg"),
              r["worst"].get("speed"), r["worst"].get("omega"),
              None if refs.get("SC-2") is None else r["J"] < refs["SC-2"] * (1 - BEAT_RTOL)]
