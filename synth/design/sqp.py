@@ -742,8 +742,9 @@ def _boundary_starts(target: BiquadraticParameterisation, grid: ModelGrid,
         if not res.stable:
             continue
         num, den = design_target(name).admittance(design_target(name).z_from(res.params))
-        out.append((res.J, f"{name} optimum as SC-5 ({criterion} = {res.J:.6g}, "
-                    f"{res.elapsed_s:.2f} s)", target.z_from_coefficients(num, den)))
+        # no timing in the label: labels are stored with results that must repeat bit for bit
+        out.append((res.J, f"{name} optimum as SC-5 ({criterion} = {res.J:.6g})",
+                    target.z_from_coefficients(num, den)))
     if criterion == "Jf":
         out.sort(key=lambda o: o[0])
     return [(label, z) for _, label, z in out]

@@ -2,6 +2,8 @@
 its parameterisation, its default starts include the boundary networks' optima, and a
 start's outcome is never worse than its feasible start."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -69,6 +71,8 @@ def test_sc5_never_worse_than_the_boundary_networks(grid, fr):
     used = [s["network"] for s in res.screening if s["optimised"]]
     assert 0 < len(used) <= sqp.SCREEN_NETWORKS
     assert sum("optimum as SC-5" in label for label in labels) == sum(own[n].stable for n in used)
+    # labels are stored with search results that must repeat bit for bit: no timings in them
+    assert not any(re.search(r"\d s\)", label) for label in labels)
     z = SC5.z_from(res.params)
     assert SC5.constraints(z)[0] >= -1e-9
     assert SC5.biquadratic(z).pr_margin() >= -1e-9 * max(res.params.values()) ** 2
