@@ -1,153 +1,23 @@
-"""A series-parallel network's admittance compiled once into monomial sums (the search's
-inner loop).
-
-Why: :meth:`synth.networks.Network.admittance` rebuilds the polynomials through the tree
-with ``numpy.polymul``/``polyadd`` on every call; in the stability stage of the search's
-optimiser (an eigenvalue problem per SLSQP evaluation and per finite-difference step)
-it was 46 % of the CPU time (cProfile, three 4-element families on the shipped plant:
-12.3 of 26.7 s).  Every coefficient of the numerator and denominator that tree produces
-is a polynomial in the element values with positive integer coefficients (series and
-parallel combinations only multiply and add), so its zero pattern — which coefficients
-are exactly zero, which powers of s the tree cancels — depends on the topology alone for
-positive values.  :class:`CompiledAdmittance` runs the same tree algorithm once on
-symbolic monomials and then evaluates each coefficient as ``Σ c·exp(E·z)`` (z = log
-values): the same polynomials as ``Network.admittance`` up to rounding (the summation
-order differs; tests compare to 1e-12 relative).
+"""The search's optimiser on a compiled admittance.
 
 :class:`FastNetworkTarget` is a :class:`~synth.design.parameterisation.NetworkParameterisation`
-whose ``admittance`` uses it; the search's optimiser hands it to the design package's
-SQP.  Exact verdicts (what is stored) still use ``Network.admittance``.
-
-Example::
-
-    fast = CompiledAdmittance(parse("p(k,s(c,b))"))
-    num, den = fast(np.log([100.0, 5.0, 0.2]))      # == network.admittance([100, 5, 0.2])
+whose ``admittance`` is a :class:`~synth.networks.compiled.CompiledAdmittance`; the
+search's optimiser hands it to the design package's SQP (in the stability stage
+``Network.admittance`` was 46 % of the CPU time: cProfile, three 4-element families on the
+shipped plant, 12.3 of 26.7 s).  Exact verdicts (what is stored) still use
+``Network.admittance``.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from synth.design.parameterisation import NetworkParameterisation
-from synth.errors import SynthError
-from synth.networks import Network
-from synth.networks import tree as T
-from synth.networks.elements import Kind
+from synth.networks.compiled import CompiledAdmittance
 
-#: A coefficient: {exponent vector: positive integer multiplicity}.
-_Coef = dict[tuple[int, ...], int]
-#: A polynomial in s, highest power first.
-_Poly = list[_Coef]
-
-
-def _mul(a: _Poly, b: _Poly) -> _Poly:
-    out: _Poly = [{} for _ in range(len(a) + len(b) - 1)]
-    for i, ca in enumerate(a):
-        for j, cb in enumerate(b):
-            acc = out[i + j]
-            for ea, ma in ca.items():
-                for eb, mb in cb.items():
-                    e = tuple(x + y for x, y in zip(ea, eb))
-                    acc[e] = acc.get(e, 0) + ma * mb
-    return out
-
-
-def _add(a: _Poly, b: _Poly) -> _Poly:
-    """Sum, the shorter padded at the front (numpy.polyadd)."""
-    if len(a) < len(b):
-        a, b = b, a
-    out = [dict(c) for c in a]
-    off = len(a) - len(b)
-    for j, cb in enumerate(b):
-        acc = out[off + j]
-        for e, m in cb.items():
-            acc[e] = acc.get(e, 0) + m
-    return out
-
-
-def _trailing_zeros(p: _Poly) -> int:
-    nz = [i for i, c in enumerate(p) if c]
-    return len(p) if not nz else len(p) - 1 - nz[-1]
-
-
-def _strip_common_s(num: _Poly, den: _Poly) -> tuple[_Poly, _Poly]:
-    """:func:`synth.poly.strip_common_s` on the zero pattern."""
-    m = min(_trailing_zeros(num), _trailing_zeros(den))
-    if m and any(num) and any(den):
-        num, den = num[:len(num) - m], den[:len(den) - m]
-    return num, den
-
-
-def _trim_leading(p: _Poly) -> _Poly:
-    nz = [i for i, c in enumerate(p) if c]
-    return p[nz[0]:] if nz else p[-1:]
-
-
-def _parallel(parts: list[tuple[_Poly, _Poly]]) -> tuple[_Poly, _Poly]:
-    # the order of operations of synth.networks.network._parallel_poly
-    num, den = parts[0]
-    for n2, d2 in parts[1:]:
-        num, den = _add(_mul(num, d2), _mul(n2, den)), _mul(den, d2)
-        num, den = _strip_common_s(num, den)
-    return num, den
-
-
-def _symbolic(node: T.Node, index: dict[str, int], n: int) -> tuple[_Poly, _Poly]:
-    if isinstance(node, T.Element):
-        unit = tuple(1 if i == index[node.name] else 0 for i in range(n))
-        one = {(0,) * n: 1}
-        if node.kind is Kind.SPRING:            # k/s
-            return [{unit: 1}], [one, {}]
-        if node.kind is Kind.DAMPER:            # c
-            return [{unit: 1}], [one]
-        return [{unit: 1}, {}], [one]           # b·s
-    parts = [_symbolic(c, index, n) for c in node.children]
-    if isinstance(node, T.Parallel):
-        return _parallel(parts)
-    den, num = _parallel([(d, nu) for nu, d in parts])    # series: add impedances
-    return num, den
-
-
-@dataclass
-class CompiledAdmittance:
-    """(num, den) of a series-parallel network from z = log(element values), den monic."""
-
-    network: Network
-    _E: np.ndarray = field(init=False, repr=False)
-    _logc: np.ndarray = field(init=False, repr=False)
-    _slot: np.ndarray = field(init=False, repr=False)
-    _n_num: int = field(init=False)
-    _n_den: int = field(init=False)
-
-    def __post_init__(self) -> None:
-        root = getattr(self.network, "root", None)
-        if root is None:
-            raise SynthError(f"{self.network} is not series-parallel: no compiled admittance")
-        names = self.network.element_names
-        index = {name: i for i, name in enumerate(names)}
-        num, den = _symbolic(root, index, len(names))
-        num, den = _strip_common_s(_trim_leading(num), _trim_leading(den))
-        num, den = _trim_leading(num), _trim_leading(den)
-        if not den[0]:
-            raise SynthError(f"{self.network}: the admittance's denominator is zero")
-        rows, logc, slot = [], [], []
-        for s, coef in enumerate(num + den):
-            for e, m in sorted(coef.items()):
-                rows.append(e)
-                logc.append(np.log(m))
-                slot.append(s)
-        self._E = np.array(rows, dtype=float).reshape(len(rows), len(names))
-        self._logc = np.array(logc)
-        self._slot = np.array(slot)
-        self._n_num, self._n_den = len(num), len(den)
-
-    def __call__(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        terms = np.exp(self._E @ np.asarray(z, float) + self._logc)
-        coef = np.bincount(self._slot, weights=terms, minlength=self._n_num + self._n_den)
-        num, den = coef[:self._n_num], coef[self._n_num:]
-        return num / den[0], den / den[0]
+__all__ = ["CompiledAdmittance", "FastNetworkTarget", "fast_target"]
 
 
 @dataclass

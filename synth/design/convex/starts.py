@@ -168,57 +168,10 @@ def network_starts(degree: int, scale: float, omega_s: float,
 
 def batched_admittance(net, vals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(num, den) of a series-parallel network for every row of ``vals`` (n_vec, n_elem;
-    element values in ``net.element_names`` order), rows highest power first, den monic.
-
-    The same polynomial algebra as :meth:`synth.networks.Network.admittance` (common powers
-    of s cancelled), on whole batches: for positive values which coefficients vanish
-    depends on the structure only, so the cancellation is decided on all rows at once.
-    """
-    from synth.networks import tree as T
-    index = {name: i for i, name in enumerate(net.element_names)}
-    count = vals.shape[0]
-
-    def mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        out = np.zeros((count, a.shape[1] + b.shape[1] - 1))
-        for i in range(a.shape[1]):
-            out[:, i:i + b.shape[1]] += a[:, i:i + 1] * b
-        return out
-
-    def add(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        width = max(a.shape[1], b.shape[1])
-        return (np.pad(a, ((0, 0), (width - a.shape[1], 0)))
-                + np.pad(b, ((0, 0), (width - b.shape[1], 0))))
-
-    def strip_s(num: np.ndarray, den: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        def zeros(p: np.ndarray) -> int:
-            nz = np.flatnonzero(np.any(p != 0, axis=0))
-            return p.shape[1] if nz.size == 0 else p.shape[1] - 1 - nz[-1]
-        m = min(zeros(num), zeros(den))
-        return (num[:, :num.shape[1] - m], den[:, :den.shape[1] - m]) if m else (num, den)
-
-    def parallel(parts):
-        num, den = parts[0]
-        for n2, d2 in parts[1:]:
-            num, den = strip_s(add(mul(num, d2), mul(n2, den)), mul(den, d2))
-        return num, den
-
-    def rec(node):
-        if isinstance(node, T.Element):
-            n1, d1 = node.kind.admittance_poly(1.0)
-            return (vals[:, index[node.name], None] * n1[None, :],
-                    np.broadcast_to(d1, (count, d1.size)).copy())
-        parts = [rec(c) for c in node.children]
-        if isinstance(node, T.Parallel):
-            return parallel(parts)
-        den, num = parallel([(d, n) for n, d in parts])        # series: add impedances
-        return num, den
-
-    num, den = rec(net.root)
-    lead = np.flatnonzero(np.any(den != 0, axis=0))[0]
-    nlead = np.flatnonzero(np.any(num != 0, axis=0))
-    num = num[:, nlead[0]:] if nlead.size else num[:, -1:]
-    den = den[:, lead:]
-    return num / den[:, :1], den / den[:, :1]
+    positive element values in ``net.element_names`` order), rows highest power first, den
+    monic: :meth:`synth.networks.compiled.CompiledAdmittance.batch` on the log values."""
+    from synth.networks.compiled import CompiledAdmittance
+    return CompiledAdmittance(net).batch(np.log(np.asarray(vals, float)))
 
 
 def _term(kind: str, rng: np.random.Generator, scale: float, omega_s: float
