@@ -161,21 +161,35 @@ class ModelGrid:
         (well conditioned eigenvectors), else by batched linear solves.
         """
         omega = np.asarray(omega, dtype=float)
+        return self.response_at(1j * omega, output)
+
+    def response_at(self, s: np.ndarray, output: int = 0) -> np.ndarray:
+        """C (sI − A)⁻¹ B + D at complex points ``s`` (1/s): shape (n_pts,), the same for
+        every model, or (n_models, n_pts), one row per model.
+
+        Returns a complex array of shape (n_models, n_pts, n_inputs) for ``output``.
+        """
+        s = np.asarray(s, dtype=complex)
         n_models, n, _ = self.A.shape
+        if s.ndim == 1:
+            s = np.broadcast_to(s, (n_models, s.size))
+        if s.ndim != 2 or s.shape[0] != n_models:
+            raise ParameterError(f"points of shape {s.shape}: give (n_pts,) or "
+                                 f"({n_models}, n_pts)")
         c = self.C[:, output, :]                      # (m, n)
         d = self.D[:, output, :]                      # (m, p)
-        out = np.empty((n_models, omega.size, self.B.shape[2]), dtype=complex)
+        out = np.empty((n_models, s.shape[1], self.B.shape[2]), dtype=complex)
         eye = np.eye(n)
         for i in range(n_models):
             lam, V = np.linalg.eig(self.A[i])
             if np.linalg.cond(V) < 1e8:
                 cv = c[i] @ V                           # (n,)
                 vb = np.linalg.solve(V, self.B[i])      # (n, p)
-                resolvent = 1.0 / (1j * omega[:, None] - lam[None, :])   # (f, n)
+                resolvent = 1.0 / (s[i][:, None] - lam[None, :])   # (f, n)
                 out[i] = (resolvent * cv[None, :]) @ vb + d[i][None, :]
             else:
-                M = 1j * omega[:, None, None] * eye[None] - self.A[i][None]
-                x = np.linalg.solve(M, np.broadcast_to(self.B[i], (omega.size,) + self.B[i].shape))
+                M = s[i][:, None, None] * eye[None] - self.A[i][None]
+                x = np.linalg.solve(M, np.broadcast_to(self.B[i], (s.shape[1],) + self.B[i].shape))
                 out[i] = np.einsum("n,fnp->fp", c[i], x) + d[i][None, :]
         return out
 

@@ -2,8 +2,9 @@
 
 Sign convention: the network produces ``T = −Y(s)·sδ``; loop gain ``L = s Y G``.
 
-* **Stability** (hard): every closed-loop eigenvalue with ``|Im λ| > 1 rad/s`` lies in
-  the open left half-plane, at every model of the grid.
+* **Stability** (hard): the rule of :mod:`synth.design.stability` at every model of the
+  grid — (a) ``Re λ ≤ −σ`` for ``|Im λ| > 1 rad/s``; (b) slow modes no more unstable than
+  with the nominal damper, plus τ.
 * **J_t** = max over models, max over modes with ``Im λ > 4 rad/s`` of ``tan φ``, φ the
   angle between λ and the negative real axis: ``tan φ = Im λ / (−Re λ)`` (= √(1−ζ²)/ζ).
   A mode with ``Re λ ≥ 0`` has φ ≥ 90°; we define its ``tan φ = +∞`` (J_t = ∞, and the
@@ -34,13 +35,14 @@ from typing import Any, Mapping
 import numpy as np
 
 from synth.design.closed_loop import closed_loop_eigenvalues
+from synth.design.stability import DEFAULT_RULE, StabilityRule, StabilityVerdict, judge
 from synth.errors import ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid, design_frequencies
 
 #: Criteria understood by :func:`evaluate_admittance` / :func:`evaluate_network`.
 CRITERIA = ("Jt", "Jf", "stability")
-#: Modes with |Im λ| above this (rad/s) must be strictly stable.
-OSCILLATORY_THRESHOLD = 1.0
+#: Modes with |Im λ| above this (rad/s) fall under clause (a) of the stability rule.
+OSCILLATORY_THRESHOLD = DEFAULT_RULE.cutoff
 #: Modes with Im λ above this (rad/s) enter J_t.
 JT_THRESHOLD = 4.0
 #: The study's Nyquist-distance weight γ of J_f.
@@ -49,28 +51,8 @@ ROADS = ("wheelbase", "front")
 
 
 # ------------------------------------------------------------------------------ results
-@dataclass(frozen=True)
-class StabilityResult:
-    """Stability verdict over the grid.
-
-    ``worst_real_part``: max Re λ over oscillatory modes (rad/s; −inf if none);
-    ``model_index``, ``roll_deg``, ``speed`` locate it; ``eigenvalue`` is that mode and
-    ``omega`` = |Im λ| its damped natural frequency (rad/s).
-    """
-
-    stable: bool
-    worst_real_part: float
-    model_index: int
-    eigenvalue: complex
-    omega: float
-    roll_deg: float
-    speed: float
-
-    def to_dict(self) -> dict:
-        return {"stable": self.stable, "worst_real_part": _finite_or_none(self.worst_real_part),
-                "trim": {"roll_deg": self.roll_deg, "speed": self.speed},
-                "omega": self.omega,
-                "eigenvalue": [self.eigenvalue.real, self.eigenvalue.imag]}
+#: The rule's verdict (:class:`synth.design.stability.StabilityVerdict`), by its old name.
+StabilityResult = StabilityVerdict
 
 
 @dataclass(frozen=True)
@@ -269,18 +251,12 @@ def _single_tables(t: _JfTables) -> _JfTables:
 
 
 # ------------------------------------------------------------------------------ eigen criteria
-def stability_from_eigenvalues(ev: np.ndarray, grid: ModelGrid) -> StabilityResult:
-    """Stability verdict from closed-loop eigenvalues ``ev`` (n_models, n_modes)."""
-    osc = np.abs(ev.imag) > OSCILLATORY_THRESHOLD
-    re = np.where(osc, ev.real, -np.inf)
-    flat = int(np.argmax(re))
-    i, j = np.unravel_index(flat, re.shape)
-    worst = float(re[i, j])
-    lam = complex(ev[i, j])
-    return StabilityResult(stable=bool(worst < 0), worst_real_part=worst, model_index=int(i),
-                           eigenvalue=lam if math.isfinite(worst) else complex("nan"),
-                           omega=abs(lam.imag) if math.isfinite(worst) else float("nan"),
-                           roll_deg=float(grid.roll_deg[i]), speed=float(grid.speed[i]))
+def stability_from_eigenvalues(ev: np.ndarray, grid: ModelGrid,
+                               rule: StabilityRule = DEFAULT_RULE,
+                               slow_bound: np.ndarray | None = None) -> StabilityVerdict:
+    """The stability rule's verdict from closed-loop eigenvalues ``ev`` (n_models, n_modes)
+    (see :mod:`synth.design.stability`)."""
+    return judge(ev, grid, slow_bound, rule)
 
 
 def tan_phi(ev: np.ndarray) -> np.ndarray:
@@ -292,9 +268,10 @@ def tan_phi(ev: np.ndarray) -> np.ndarray:
 
 
 def jt_from_eigenvalues(ev: np.ndarray, grid: ModelGrid,
-                        stability: StabilityResult | None = None) -> CriterionResult:
+                        stability: StabilityVerdict | None = None,
+                        rule: StabilityRule = DEFAULT_RULE) -> CriterionResult:
     """J_t from closed-loop eigenvalues ``ev`` (n_models, n_modes)."""
-    stab = stability or stability_from_eigenvalues(ev, grid)
+    stab = stability or stability_from_eigenvalues(ev, grid, rule)
     t = tan_phi(ev)
     i, j = np.unravel_index(int(np.argmax(t)), t.shape)
     J = float(t[i, j])
@@ -326,14 +303,16 @@ def _ties(per_model: np.ndarray, J: float) -> list[int]:
     return [int(m) for m in np.flatnonzero(per_model >= J * (1 - TIE_RTOL))]
 
 
-def stability(grid: ModelGrid, num: np.ndarray, den: np.ndarray) -> StabilityResult:
-    """Stability verdict of the grid with admittance num/den in the loop."""
-    return stability_from_eigenvalues(closed_loop_eigenvalues(grid, num, den), grid)
+def stability(grid: ModelGrid, num: np.ndarray, den: np.ndarray,
+              rule: StabilityRule = DEFAULT_RULE) -> StabilityVerdict:
+    """The stability rule's verdict on the grid with admittance num/den in the loop."""
+    return stability_from_eigenvalues(closed_loop_eigenvalues(grid, num, den), grid, rule)
 
 
-def jt(grid: ModelGrid, num: np.ndarray, den: np.ndarray) -> CriterionResult:
+def jt(grid: ModelGrid, num: np.ndarray, den: np.ndarray,
+       rule: StabilityRule = DEFAULT_RULE) -> CriterionResult:
     """J_t of the grid with admittance num/den in the loop (see the module docstring)."""
-    return jt_from_eigenvalues(closed_loop_eigenvalues(grid, num, den), grid)
+    return jt_from_eigenvalues(closed_loop_eigenvalues(grid, num, den), grid, rule=rule)
 
 
 # ------------------------------------------------------------------------------ front door
@@ -347,19 +326,25 @@ def check_compatible(grid: ModelGrid, fr: FrequencyResponseSet) -> None:
 
 def evaluate_admittance(num: np.ndarray, den: np.ndarray, Y: np.ndarray | None,
                         grid: ModelGrid, fr: FrequencyResponseSet | None, criterion: str,
-                        gamma: float = GAMMA, road: str = "wheelbase") -> CriterionResult:
-    """Evaluate ``criterion`` for Y = num/den; ``Y`` = its response on ``fr.omega`` (for J_f)."""
+                        gamma: float = GAMMA, road: str = "wheelbase",
+                        rule: StabilityRule = DEFAULT_RULE) -> CriterionResult:
+    """Evaluate ``criterion`` for Y = num/den; ``Y`` = its response on ``fr.omega`` (for J_f).
+
+    ``stable`` is the stability rule's verdict (``rule``); for the "stability" criterion
+    J is the rule's smallest margin (1/s, ≥ 0 when admissible) and ``detail`` names the
+    binding clause."""
     criterion = normalise_criterion(criterion)
-    stab = stability(grid, num, den) if criterion != "Jt" else None
+    stab = stability(grid, num, den, rule) if criterion != "Jt" else None
     if criterion == "stability":
         return CriterionResult(
-            criterion="stability", J=stab.worst_real_part, stable=stab.stable,
+            criterion="stability", J=stab.margin, stable=stab.stable,
             worst={"roll_deg": stab.roll_deg, "speed": stab.speed, "omega": stab.omega},
-            detail={"model_index": stab.model_index,
+            detail={"model_index": stab.model_index, "clause": stab.clause,
+                    "bound": stab.bound, "margin": stab.margin,
                     "eigenvalue": [stab.eigenvalue.real, stab.eigenvalue.imag]},
             stability=stab)
     if criterion == "Jt":
-        return jt(grid, num, den)
+        return jt(grid, num, den, rule)
     if fr is None:
         raise ParameterError("J_f needs a frequency-response cache of the plant")
     check_compatible(grid, fr)
@@ -389,7 +374,8 @@ def evaluate_admittance(num: np.ndarray, den: np.ndarray, Y: np.ndarray | None,
 
 def evaluate_network(network: Any, values: Mapping[str, float] | np.ndarray,
                      grid: ModelGrid, fr: FrequencyResponseSet | None, criterion: str,
-                     gamma: float = GAMMA, road: str = "wheelbase") -> CriterionResult:
+                     gamma: float = GAMMA, road: str = "wheelbase",
+                     rule: StabilityRule = DEFAULT_RULE) -> CriterionResult:
     """Evaluate a network (a :class:`synth.networks.Network`) with element values.
 
     ``values``: {name: value} (k in N·m/rad, c in N·m·s/rad, b in kg·m²) or a vector in
@@ -400,7 +386,7 @@ def evaluate_network(network: Any, values: Mapping[str, float] | np.ndarray,
     if fr is not None:
         Y = network.frequency_response(values if isinstance(values, Mapping)
                                        else np.asarray(values, float), fr.omega)
-    return evaluate_admittance(num, den, Y, grid, fr, criterion, gamma, road)
+    return evaluate_admittance(num, den, Y, grid, fr, criterion, gamma, road, rule)
 
 
 def normalise_criterion(name: str) -> str:

@@ -1,11 +1,12 @@
 """Robustness analyses of a designed network, as the study did them.
 
 * :func:`stable_ranges` — one-parameter stable ranges over the whole grid (Table 5): each
-  parameter alone is moved down and up from its design value until the first loss of
-  stability (every |Im λ| > 1 rad/s mode in the open LHP at every trim); each end reports
-  the trim and frequency of the mode that crosses.  The boundary is bracketed by
-  geometric steps of ``step`` (default ×1.25) and refined by Brent's method on the largest
-  oscillatory real part (continuous in the parameter), to a relative tolerance ``rtol``.
+  parameter alone is moved down and up from its design value until the stability rule
+  (:mod:`synth.design.stability`, both clauses) first fails; each end reports the trim,
+  frequency and clause of the mode that crosses.  The boundary is bracketed by geometric
+  steps of ``step`` (default ×1.25) and refined by Brent's method on the rule's smallest
+  margin (continuous in the parameter but where a mode crosses |Im λ| = 1 rad/s), to a
+  relative tolerance ``rtol``.
   Only the stable interval containing the design value is reported.
 * :func:`damping_sensitivities` — change of the damping ratio (and frequency) of a
   chosen mode (wobble by default, identified by continuation from the machine's own
@@ -29,6 +30,7 @@ from scipy.optimize import brentq
 
 from synth.design.closed_loop import closed_loop_eigenvalues
 from synth.design.criteria import stability_from_eigenvalues
+from synth.design.stability import DEFAULT_RULE, StabilityRule, StabilityVerdict
 from synth.design.parameterisation import Parameterisation, design_target
 from synth.errors import ParameterError
 from synth.lti import ModelGrid
@@ -41,37 +43,39 @@ MODE_BANDS = {"wobble": WOBBLE_BAND, "weave": WEAVE_BAND}
 
 
 # ------------------------------------------------------------------ stable ranges (Table 5)
-def _worst_real(target: Parameterisation, z: np.ndarray, grid: ModelGrid):
+def _verdict(target: Parameterisation, z: np.ndarray, grid: ModelGrid,
+             rule: StabilityRule = DEFAULT_RULE) -> StabilityVerdict:
     num, den = target.admittance(z)
-    return stability_from_eigenvalues(closed_loop_eigenvalues(grid, num, den), grid)
+    return stability_from_eigenvalues(closed_loop_eigenvalues(grid, num, den), grid, rule)
 
 
 def _end_report(target: Parameterisation, z: np.ndarray, grid: ModelGrid, value: float,
-                reason: str) -> dict:
-    st = _worst_real(target, z, grid)
+                reason: str, rule: StabilityRule = DEFAULT_RULE) -> dict:
+    st = _verdict(target, z, grid, rule)
     return {"value": value, "reason": reason,
             "trim": {"roll_deg": st.roll_deg, "speed": st.speed}, "omega": st.omega,
-            "real_part": st.worst_real_part}
+            "real_part": st.worst_real_part, "clause": st.clause}
 
 
 def stable_ranges(network: Any, params: Mapping[str, float], grid: ModelGrid,
                   names: Sequence[str] | None = None, limit_factor: float = 1e4,
-                  step: float = 1.25, rtol: float = 1e-5) -> dict:
+                  step: float = 1.25, rtol: float = 1e-5,
+                  rule: StabilityRule = DEFAULT_RULE) -> dict:
     """One-parameter stable ranges: {"ranges": {name: {"min", "max", "at_min", "at_max"}}}.
 
     ``min``/``max`` are the boundary values (None if stability persists to
     value/limit_factor or value·limit_factor, reported as reason "search limit").
     ``at_min``/``at_max`` = {"trim": {roll_deg, speed}, "omega": rad/s} of the mode that
-    goes unstable just beyond the end.  The design point must be stable.
+    goes unstable just beyond the end, and the ``clause`` of the rule that fails there.
+    The design point must satisfy the rule.
     """
     target = design_target(network)
     z0 = target.z_from(params)
-    base = _worst_real(target, z0, grid)
+    base = _verdict(target, z0, grid, rule)
     if not base.stable:
         raise ParameterError(
-            f"the design point is not stable (mode {base.eigenvalue:.4g} at roll "
-            f"{base.roll_deg:g} deg, speed {base.speed:g} m/s): stable ranges need a "
-            "stabilising design")
+            f"the design point is not stable under the stability rule ({base.describe()}): stable "
+            "ranges need an admissible design")
     chosen = list(names) if names is not None else list(target.names)
     unknown = sorted(set(chosen) - set(target.names))
     if unknown:
@@ -82,18 +86,22 @@ def stable_ranges(network: Any, params: Mapping[str, float], grid: ModelGrid,
         ends = {}
         for direction, key in ((-1, "min"), (1, "max")):
             ends[key], ends["at_" + key] = _one_end(target, z0, j, direction, grid,
-                                                    math.log(limit_factor), math.log(step), rtol)
+                                                    math.log(limit_factor), math.log(step), rtol,
+                                                    rule)
         ranges[name] = {"value": target.value(z0, j), **ends}
     return {"network": target.label, "params": dict(params), "ranges": ranges}
 
 
 def _one_end(target: Parameterisation, z0: np.ndarray, j: int, direction: int, grid: ModelGrid,
-             log_limit: float, log_step: float, rtol: float) -> tuple[float | None, dict]:
+             log_limit: float, log_step: float, rtol: float,
+             rule: StabilityRule = DEFAULT_RULE) -> tuple[float | None, dict]:
     def margin(shift: float) -> float:
+        """Minus the rule's margin: < 0 inside the stable range (1/s)."""
         z = target.scaled(z0, j, direction * shift)
         if target.constraints(z).size and np.any(target.constraints(z) < 0):
             return 1.0                                       # leaving the PR set: treat as end
-        return _worst_real(target, z, grid).worst_real_part
+        m = -_verdict(target, z, grid, rule).margin
+        return 0.0 if m == 0 else m
 
     def point(shift: float) -> np.ndarray:
         return target.scaled(z0, j, direction * shift)
@@ -117,8 +125,9 @@ def _one_end(target: Parameterisation, z0: np.ndarray, j: int, direction: int, g
     value = value0 * math.exp(direction * root)
     if pr_end:
         return value, {"trim": None, "omega": None, "reason": "leaves the PR set"}
-    report = _end_report(target, beyond, grid, value, "unstable")
-    return value, {"trim": report["trim"], "omega": report["omega"], "reason": "unstable"}
+    report = _end_report(target, beyond, grid, value, "unstable", rule)
+    return value, {"trim": report["trim"], "omega": report["omega"], "reason": "unstable",
+                   "clause": report["clause"]}
 
 
 # ------------------------------------------------------------------ damping sensitivities

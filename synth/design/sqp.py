@@ -7,7 +7,9 @@ Formulation (epigraph, so SLSQP sees smooth constraints instead of a max):
     J_f:  t − J_m(z) ≥ 0 for every model m,  J_m = max_ω W/|1 + jωYG|   (analytic gradient)
     J_t:  t·ζ_i − √(1 − ζ_i²) ≥ 0 for every mode with Im λ_i > 4 (⇔ tan φ_i ≤ t, and
           finite even for unstable modes), taken per model as the minimum over its modes
-    stability: −Re λ_i − ε ≥ 0 for every mode with |Im λ_i| > 1, per model the minimum
+    stability: bound_i − Re λ_i ≥ 0 for every mode, per model the minimum — the rule of
+          :mod:`synth.design.stability` (bound −σ for |Im λ| > 1 rad/s, the slow-mode
+          bound max(0, ρ_nom) + τ below), less a slack of 1e-5 1/s
     SC-5: the spec's PR theorem a1·d1 ≥ (√(a0 d2) − √(a2 d0))² on square-root coefficient
           variables that may be exactly 0, so the degenerate biquadratics are included
           (see :class:`~synth.design.parameterisation.BiquadraticParameterisation`)
@@ -58,17 +60,21 @@ from scipy.optimize import minimize
 
 from synth.design.closed_loop import closed_loop_hessenberg, hessenberg_eigenvalues
 from synth.design.criteria import (
-    GAMMA, JT_THRESHOLD, OSCILLATORY_THRESHOLD, CriterionResult, _jf_tables, check_compatible,
-    evaluate_admittance, normalise_criterion,
+    GAMMA, JT_THRESHOLD, CriterionResult, _jf_tables, check_compatible, evaluate_admittance,
+    jf_from_response, normalise_criterion, stability,
 )
+from synth.design.stability import DEFAULT_RULE, StabilityRule, model_margins, slow_bounds
 from synth.design.parameterisation import (
     BiquadraticParameterisation, Parameterisation, design_target, hand_start,
 )
 from synth.errors import InfeasibleError, ParameterError, SynthError
 from synth.lti import FrequencyResponseSet, ModelGrid
 
-#: Required stability margin inside the optimiser: Re λ ≤ −ε (rad/s) for |Im λ| > 1.
-STABILITY_MARGIN = 1e-3
+#: The rule's σ (1/s), by its old name: oscillatory modes need Re λ ≤ −σ.
+STABILITY_MARGIN = DEFAULT_RULE.sigma
+#: What the optimisers ask beyond the rule (1/s): every stability margin ≥ this, so that
+#: a point SLSQP ends on, within its feasibility tolerance, passes the rule's exact check.
+OPTIMISER_SLACK = 1e-5
 FD_STEP = 1e-6
 #: Bounds on z = log(parameter) of networks: within [1e-6, 1e7] in SI units (each
 #: parameterisation carries its own ``bounds``; SC-5's variables lie in [0, SC5_U_MAX]).
@@ -160,9 +166,12 @@ class _Problem:
     """
 
     def __init__(self, target: Parameterisation, grid: ModelGrid, fr: FrequencyResponseSet | None,
-                 criterion: str, gamma: float, road: str, margin: float):
+                 criterion: str, gamma: float, road: str,
+                 rule: StabilityRule = DEFAULT_RULE):
         self.target, self.grid, self.fr, self.criterion = target, grid, fr, criterion
-        self.gamma, self.road, self.margin = gamma, road, margin
+        self.gamma, self.road, self.rule = gamma, road, rule
+        #: clause (b) bound of every model of the grid (1/s)
+        self.slow_bound = slow_bounds(grid, rule)
         self.n = target.size
         self.t0 = 1.0
         self.enforce_stability = True
@@ -242,22 +251,21 @@ class _Problem:
         self._grad[key] = d
         return ev, d
 
-    # -- stability: per model −max Re λ (|Im λ| > 1) − ε
-    @staticmethod
-    def _stability_pick(ev: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        osc = np.abs(ev.imag) > OSCILLATORY_THRESHOLD
-        re = np.where(osc, ev.real, -np.inf)
-        return re.max(axis=1), re.argmax(axis=1)
+    # -- stability: per model the rule's smallest margin (bound − Re λ), both clauses
+    def _stability_pick(self, ev: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        bound = self.slow_bound if self.active is None else self.slow_bound[self.active]
+        return model_margins(ev, bound, self.rule)
 
     def stability_margins(self, z: np.ndarray) -> np.ndarray:
-        re, _ = self._stability_pick(self.eig(z))
-        return np.minimum(-re, 1e3) - self.margin         # no oscillatory mode: inactive
+        """Per model the rule's margin less :data:`OPTIMISER_SLACK` (≥ 0: feasible)."""
+        margin, _ = self._stability_pick(self.eig(z))
+        return np.minimum(margin, 1e3) - OPTIMISER_SLACK   # far from binding: inactive
 
     def stability_jac(self, z: np.ndarray) -> np.ndarray:
-        re, arg = self._stability_pick(self.eig(z))
+        margin, arg = self._stability_pick(self.eig(z))
         _, d = self.mode_grad(z, arg)
         J = -d.real.T                                     # (m, n_z)
-        J[~np.isfinite(re) | (-re > 1e3)] = 0.0
+        J[~np.isfinite(margin) | (margin > 1e3)] = 0.0
         return J
 
     # -- J_t: per model min over modes (Im λ > 4) of t ζ − √(1 − ζ²)  (≥ 0 ⇔ tan φ ≤ t)
@@ -385,11 +393,11 @@ def mode_vectors(M: np.ndarray, lam: np.ndarray) -> tuple[np.ndarray, np.ndarray
 
 
 def _evaluate(target: Parameterisation, z: np.ndarray, grid: ModelGrid,
-              fr: FrequencyResponseSet | None, criterion: str, gamma: float, road: str
-              ) -> CriterionResult:
+              fr: FrequencyResponseSet | None, criterion: str, gamma: float, road: str,
+              rule: StabilityRule = DEFAULT_RULE) -> CriterionResult:
     num, den = target.admittance(z)
     Y = target.response(z[None, :], fr.omega)[0] if fr is not None else None
-    return evaluate_admittance(num, den, Y, grid, fr, criterion, gamma, road)
+    return evaluate_admittance(num, den, Y, grid, fr, criterion, gamma, road, rule)
 
 
 def _finite(x: float) -> float | None:
@@ -474,7 +482,7 @@ def _slsqp_active_trims(problem: _Problem, v0: np.ndarray, max_iter: int, relaxe
             # some trims can lie far inside their bad region (p(k,s(c,b)) on the shipped
             # plant, always warm: 41.3 instead of 24.9)
             J_start = problem.jf_all(v0[:-1]).max()
-            stable_end = not enforce or margins.min() > -problem.margin
+            stable_end = not enforce or margins.min() >= -OPTIMISER_SLACK
             v = (np.append(z, Jm.max() / problem.t0) if Jm.max() < J_start and stable_end
                  else np.array(v0, float))
     finally:
@@ -516,7 +524,7 @@ def _verified(problem: _Problem, z: np.ndarray) -> tuple[CriterionResult, bool]:
     """Independent evaluation at z on every model, and feasibility (stable, finite, PR)."""
     target = problem.target
     final = _evaluate(target, z, problem.grid, problem.fr, problem.criterion, problem.gamma,
-                      problem.road)
+                      problem.road, problem.rule)
     pr_ok = target.constraints(z).size == 0 or bool(np.all(target.constraints(z) >= -1e-9))
     return final, bool(final.stable and math.isfinite(final.J) and pr_ok)
 
@@ -609,8 +617,8 @@ def _run_start(problem: _Problem, label: str, z0: np.ndarray, max_iter: int) -> 
 def _screened_random_starts(target: Parameterisation, grid: ModelGrid,
                             fr: FrequencyResponseSet | None, criterion: str,
                             rng: np.random.Generator, n_random: int, spread: float,
-                            screen: int | None, gamma: float, road: str
-                            ) -> list[tuple[str, np.ndarray]]:
+                            screen: int | None, gamma: float, road: str,
+                            rule: StabilityRule = DEFAULT_RULE) -> list[tuple[str, np.ndarray]]:
     """``n_random`` starts picked from a pool of random candidates (deterministic in rng).
 
     The pool is ranked by the criterion (J_f batched, no stability; J_t with its
@@ -624,13 +632,12 @@ def _screened_random_starts(target: Parameterisation, grid: ModelGrid,
                     (16 if criterion == "Jf" else 3) * n_random, n_random)
     pool = np.clip(np.array(target.random_starts(rng, pool_size, spread)), *target.bounds)
     if criterion == "Jf":
-        from synth.design.criteria import jf_from_response
         score = jf_from_response(target.response(pool, fr.omega), fr, gamma, road).J
         stable_of = {}
     else:
         score, stable_of = np.empty(pool_size), {}
         for i, z in enumerate(pool):
-            res = _evaluate(target, z, grid, fr, "Jt", gamma, road)
+            res = _evaluate(target, z, grid, fr, "Jt", gamma, road, rule)
             score[i] = res.J
             stable_of[i] = res.stable
     order = np.argsort(score, kind="stable")
@@ -643,8 +650,7 @@ def _screened_random_starts(target: Parameterisation, grid: ModelGrid,
             continue
         if i not in stable_of:
             num, den = target.admittance(pool[i])
-            from synth.design.criteria import stability
-            stable_of[i] = stability(grid, num, den).stable
+            stable_of[i] = stability(grid, num, den, rule).stable
         (chosen if stable_of[i] else fallback).append(int(i))
     picked = (chosen + fallback)[:n_random]
     return [(f"random {k} (best of {pool_size} screened)", pool[i]) for k, i in enumerate(picked)]
@@ -665,7 +671,8 @@ SCREEN_NETWORKS = 3
 
 
 def _screen_network(name: str, grid: ModelGrid, fr: FrequencyResponseSet, gamma: float,
-                    road: str, sentinels: list[int] | None = None) -> dict:
+                    road: str, sentinels: list[int] | None = None,
+                    rule: StabilityRule = DEFAULT_RULE) -> dict:
     """Best stable point of network ``name`` on its screening grid (see :data:`SCREEN_SPAN`):
     {"network", "J", "params", "vectors", "checked"}; "J" None if no checked point is stable.
 
@@ -673,8 +680,8 @@ def _screen_network(name: str, grid: ModelGrid, fr: FrequencyResponseSet, gamma:
     only (cheap), and the first to pass is checked on every model; a trim that fails that
     full check joins ``sentinels`` (shared across networks, so the grid's least stable trims
     are soon all sentinels).  At most SCREEN_STABLE_CHECKS full checks per network."""
-    from synth.design.criteria import jf_from_response, stability
     sentinels = [] if sentinels is None else sentinels
+    bounds = slow_bounds(grid, rule)
     net = design_target(name)
     n = net.size
     points = SCREEN_POINTS_3 if n <= 3 else SCREEN_POINTS_4
@@ -694,10 +701,10 @@ def _screen_network(name: str, grid: ModelGrid, fr: FrequencyResponseSet, gamma:
         num, den = net.admittance(Z[i])
         if sentinels:
             ev = hessenberg_eigenvalues(closed_loop_hessenberg(grid, num, den, sentinels), 1)
-            if np.any((np.abs(ev.imag) > OSCILLATORY_THRESHOLD) & (ev.real >= 0)):
+            if np.any(model_margins(ev, bounds[sentinels], rule)[0] < 0):
                 continue
         out["checked"] += 1
-        verdict = stability(grid, num, den)
+        verdict = stability(grid, num, den, rule)
         if verdict.stable:
             out.update(J=float(J[i]), params=net.params(Z[i]))
             break
@@ -707,7 +714,7 @@ def _screen_network(name: str, grid: ModelGrid, fr: FrequencyResponseSet, gamma:
 
 def _boundary_starts(target: BiquadraticParameterisation, grid: ModelGrid,
                      fr: FrequencyResponseSet | None, criterion: str, max_iter: int,
-                     gamma: float, road: str, margin: float,
+                     gamma: float, road: str, rule: StabilityRule,
                      known: Mapping[str, "OptimizationResult"] | None = None,
                      screening: list | None = None) -> list[tuple[str, np.ndarray]]:
     """SC-5 starts at the SQP optima of boundary networks, each written as a biquadratic
@@ -722,7 +729,7 @@ def _boundary_starts(target: BiquadraticParameterisation, grid: ModelGrid,
     run_from: dict[str, list | None] = {n: None for n in names}
     if criterion == "Jf":
         sentinels: list[int] = []
-        screened = [_screen_network(n, grid, fr, gamma, road, sentinels) for n in names
+        screened = [_screen_network(n, grid, fr, gamma, road, sentinels, rule) for n in names
                     if not (n in known and known[n].criterion == criterion)]
         ranked = sorted((s for s in screened if s["J"] is not None), key=lambda s: s["J"])
         chosen = {s["network"] for s in ranked[:SCREEN_NETWORKS]}
@@ -738,7 +745,7 @@ def _boundary_starts(target: BiquadraticParameterisation, grid: ModelGrid,
         if res is None or res.criterion != criterion:
             res = optimize_network(name, grid, fr, criterion, starts=run_from.get(name),
                                    n_random=0, max_iter=max_iter, gamma=gamma, road=road,
-                                   stability_margin=margin, raise_if_infeasible=False)
+                                   rule=rule, raise_if_infeasible=False)
         if not res.stable:
             continue
         num, den = design_target(name).admittance(design_target(name).z_from(res.params))
@@ -750,11 +757,17 @@ def _boundary_starts(target: BiquadraticParameterisation, grid: ModelGrid,
     return [(label, z) for _, label, z in out]
 
 
+def _rule_margin(outcome: StartOutcome) -> float:
+    """The stability rule's margin of an outcome (1/s; −inf when unknown): larger is better."""
+    margin = (outcome.unstable_mode or {}).get("margin")
+    return -math.inf if margin is None else float(margin)
+
+
 def optimize_network(network: Any, grid: ModelGrid, fr: FrequencyResponseSet | None,
                      criterion: str = "Jf", starts: Sequence[Mapping[str, float]] | None = None,
                      n_random: int = 4, seed: int = 0, max_iter: int = 100,
                      gamma: float = GAMMA, road: str = "wheelbase", spread: float = 10.0,
-                     stability_margin: float = STABILITY_MARGIN,
+                     rule: StabilityRule = DEFAULT_RULE,
                      raise_if_infeasible: bool = True, screen: int | None = None,
                      boundary_results: Mapping[str, OptimizationResult] | None = None
                      ) -> OptimizationResult:
@@ -786,7 +799,7 @@ def optimize_network(network: Any, grid: ModelGrid, fr: FrequencyResponseSet | N
     if n_random < 0 or max_iter < 1:
         raise ParameterError("n_random must be ≥ 0 and max_iter ≥ 1")
     target = design_target(network)
-    problem = _Problem(target, grid, fr, criterion, gamma, road, stability_margin)
+    problem = _Problem(target, grid, fr, criterion, gamma, road, rule)
 
     start_list: list[tuple[str, np.ndarray]] = []
     if starts is None:
@@ -799,12 +812,12 @@ def optimize_network(network: Any, grid: ModelGrid, fr: FrequencyResponseSet | N
     if starts is None and isinstance(target, BiquadraticParameterisation):
         screening = [] if criterion == "Jf" else None
         boundary = _boundary_starts(target, grid, fr, criterion, max_iter, gamma, road,
-                                    stability_margin, boundary_results, screening)
+                                    rule, boundary_results, screening)
         # J_f: the boundary optima first, best first, so early stopping has an incumbent
         start_list = boundary + start_list if criterion == "Jf" else start_list + boundary
     rng = np.random.default_rng(seed)
     start_list += _screened_random_starts(target, grid, fr, criterion, rng, n_random, spread,
-                                          screen, gamma, road)
+                                          screen, gamma, road, rule)
 
     outcomes = []
     problem.incumbent = None
@@ -815,29 +828,28 @@ def optimize_network(network: Any, grid: ModelGrid, fr: FrequencyResponseSet | N
     good = [o for o in outcomes if o.stable]
     elapsed = time.perf_counter() - t_begin
     if not good:
-        msg = (f"no start found parameters of {target.label} that stabilise every model "
-               f"(|Im λ| > 1 rad/s modes in the open left half-plane); tried {len(outcomes)} "
-               "start(s)")
+        msg = (f"no start found parameters of {target.label} that satisfy the stability rule "
+               f"at every model ({rule.describe()}); tried {len(outcomes)} start(s)")
         modes = [o for o in outcomes if o.unstable_mode is not None]
         if modes:
-            least = min(modes, key=lambda o: o.unstable_mode["worst_real_part"] or np.inf)
+            least = max(modes, key=_rule_margin)
             u = least.unstable_mode
-            msg += (f"; closest ({least.label}, {least.params}): the mode "
-                    f"{u['eigenvalue'][0]:.3g}{u['eigenvalue'][1]:+.3g}j rad/s at roll "
-                    f"{u['trim']['roll_deg']:g} deg, {u['trim']['speed']:g} m/s stays unstable")
+            msg += (f"; closest ({least.label}, {least.params}): clause ({u['clause']}) fails "
+                    f"for the mode {u['eigenvalue'][0]:.3g}{u['eigenvalue'][1]:+.3g}j 1/s at "
+                    f"roll {u['trim']['roll_deg']:g} deg, {u['trim']['speed']:g} m/s "
+                    f"(bound Re λ ≤ {u['bound']:.3g})")
         kinds = getattr(getattr(target, "network", None), "counts", lambda: {})()
         if kinds and kinds.get("c", 0) == 0:
             msg += "; the network has no damper (it is lossless and cannot dissipate energy)"
         if raise_if_infeasible:
             raise InfeasibleError(msg)
-        best = min(outcomes, key=lambda o: (o.unstable_mode or {}).get("worst_real_part")
-                   or np.inf)
+        best = max(outcomes, key=_rule_margin)
         return OptimizationResult(target.label, criterion, best.params, best.J, best.worst,
                                   False, outcomes, elapsed, unstable_mode=best.unstable_mode,
                                   screening=screening)
     best = min(good, key=lambda o: o.J)
     z = target.z_from(best.params)
-    evaluation = _evaluate(target, z, grid, fr, criterion, gamma, road)
+    evaluation = _evaluate(target, z, grid, fr, criterion, gamma, road, rule)
     num, den = target.admittance(z)
     lead = den[np.flatnonzero(den)[0]]                 # report a monic denominator
     num, den = num / lead, den / lead

@@ -76,13 +76,14 @@ import numpy as np
 
 from synth.design.closed_loop import closed_loop_eigenvalues
 from synth.design.criteria import (
-    GAMMA, OSCILLATORY_THRESHOLD, evaluate_admittance, jf_from_response,
+    GAMMA, evaluate_admittance, jf_from_response,
 )
 from synth.design.parameterisation import (
     MATCH_FREQUENCY, Parameterisation, design_target, hand_start,
 )
 # _Problem/_slsqp: the design package's J_f epigraph (reused, not rewritten)
-from synth.design.sqp import STABILITY_MARGIN, Z_BOUNDS, _Problem, _slsqp, optimize_network
+from synth.design.sqp import Z_BOUNDS, _Problem, _slsqp, optimize_network
+from synth.design.stability import DEFAULT_RULE, StabilityRule, model_margins, slow_bounds
 from synth.errors import SynthError
 from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.networks import Network
@@ -149,15 +150,16 @@ WARM_KEEP = 1
 
 @dataclass
 class _Check:
-    """The full-grid verdict at one point: per-trim J_f, worst oscillatory Re λ."""
+    """The full-grid verdict at one point: per-trim J_f, per-trim stability-rule margin
+    (1/s, ≥ 0 where the rule holds; +inf for trims not computed)."""
 
     J: float
     Jm: np.ndarray
-    re_max: np.ndarray
+    margin: np.ndarray
 
     @property
     def stable(self) -> bool:
-        return bool(np.all(self.re_max < 0))
+        return bool(np.all(self.margin >= 0))
 
 
 @dataclass
@@ -168,6 +170,7 @@ class _Family:
     grid: ModelGrid
     fr: FrequencyResponseSet
     max_iter: int
+    rule: StabilityRule = DEFAULT_RULE
     active: set[int] = field(default_factory=set)
     subsets: dict[tuple[int, ...], tuple[ModelGrid, FrequencyResponseSet]] = field(
         default_factory=dict)
@@ -198,17 +201,15 @@ class _Family:
         num, den = self.target.admittance(z)
         Jm = self.jf_per_trim(z)
         idx = np.fromiter(sorted(self.active), int)
-        re = np.full(len(self.grid), -np.inf)
-        re[idx] = _worst_real_parts(closed_loop_eigenvalues(self.sub_plant()[0], num, den))
-        if not np.any(re[idx] >= 0):
+        bounds = slow_bounds(self.grid, self.rule)
+        margin = np.full(len(self.grid), np.inf)
+        ev = closed_loop_eigenvalues(self.sub_plant()[0], num, den)
+        margin[idx] = model_margins(ev, bounds[idx], self.rule)[0]
+        if not np.any(margin[idx] < 0):
             self.full_checks += 1
-            re = _worst_real_parts(closed_loop_eigenvalues(self.grid, num, den))
-        return _Check(J=float(Jm.max()), Jm=Jm, re_max=re)
-
-
-def _worst_real_parts(ev: np.ndarray) -> np.ndarray:
-    """Per trim the largest Re λ over oscillatory modes (|Im λ| > 1 rad/s; −inf if none)."""
-    return np.where(np.abs(ev.imag) > OSCILLATORY_THRESHOLD, ev.real, -np.inf).max(axis=1)
+            ev = closed_loop_eigenvalues(self.grid, num, den)
+            margin = model_margins(ev, bounds, self.rule)[0]
+        return _Check(J=float(Jm.max()), Jm=Jm, margin=margin)
 
 
 def fr_subset(fr: FrequencyResponseSet, index) -> FrequencyResponseSet:
@@ -277,8 +278,7 @@ def _jf_relaxed(fam: _Family, z0: np.ndarray) -> np.ndarray:
     """J_f-only SLSQP on the active trims from ``z0`` (no eigenvalues): the epigraph
     problem of :mod:`synth.design.sqp` with its stability constraints left out."""
     sub_grid, sub_fr = fam.sub_plant()
-    problem = _Problem(fam.target, sub_grid, sub_fr, "Jf", GAMMA, "wheelbase",
-                       STABILITY_MARGIN)
+    problem = _Problem(fam.target, sub_grid, sub_fr, "Jf", GAMMA, "wheelbase", fam.rule)
     problem.enforce_stability = False
     problem.t0 = max(float(problem.jf_models(z0, False)[0].max()), 1e-9)
     try:
@@ -296,7 +296,7 @@ def _constrained_relaxed(fam: _Family, z0: np.ndarray) -> tuple[np.ndarray, bool
     sub_grid, sub_fr = fam.sub_plant()
     res = optimize_network(fam.target, sub_grid, sub_fr, criterion="Jf",
                            starts=[fam.target.params(z0)], n_random=0,
-                           max_iter=fam.max_iter, raise_if_infeasible=False)
+                           max_iter=fam.max_iter, rule=fam.rule, raise_if_infeasible=False)
     return fam.target.z_from(res.params), bool(res.stable and res.J is not None)
 
 
@@ -331,8 +331,9 @@ def _solve_start(fam: _Family, z0: np.ndarray, best_J: float | None,
         if over.size == 0 and last.stable:
             return {"status": "converged", "rounds": rounds, "z": z, "check": last,
                     "relaxed_J": relaxed_J}
-        unstable = np.flatnonzero(last.re_max >= -STABILITY_MARGIN)
-        fam.active |= _worst(over, -last.Jm) | _worst(unstable, -last.re_max)
+        # trims violating the rule or within σ of it join the active set
+        unstable = np.flatnonzero(last.margin < fam.rule.sigma)
+        fam.active |= _worst(over, -last.Jm) | _worst(unstable, last.margin)
         fam.active |= set(np.flatnonzero(last.Jm >= (1 - NEAR_RTOL) * last.J).tolist())
         if unstable.size and not constrained:
             if first:                   # the stability stage waits for the second pass
@@ -536,11 +537,12 @@ def _exactly_verified(fam: _Family, exact: Parameterisation, z_best: np.ndarray,
         tried.append(z)
         num, den = exact.admittance(z)          # the network's own polynomial arithmetic
         Y = fam.target.response(z[None, :], fam.fr.omega)[0]
-        ev = evaluate_admittance(num, den, Y, fam.grid, fam.fr, "Jf")
+        ev = evaluate_admittance(num, den, Y, fam.grid, fam.fr, "Jf", rule=fam.rule)
         if ev.stable and math.isfinite(ev.J):
             return (z, num, den, ev), rejected
         rejected.append({"params": fam.target.params(z), "J": float(ev.J),
-                         "worst_real_part": float(ev.stability.worst_real_part)})
+                         "worst_real_part": float(ev.stability.worst_real_part),
+                         "clause": ev.stability.clause, "margin": float(ev.stability.margin)})
     return None, rejected
 
 

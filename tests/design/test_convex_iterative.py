@@ -117,7 +117,7 @@ def test_constraint_generation_ends_feasible_for_all_rows(grid, fr, damper, kind
     n, d = _scale(num, prob.omega_s), _scale(den, prob.omega_s)
     n, d = n / np.abs(d).max(), d / np.abs(d).max()
     lin = linearise(prob, n, d)
-    model = StepModel(kind, family, settings, prob.stab.V)
+    model = StepModel(kind, family, settings, prob.hurwitz_V)
     sol, _, rounds, _, _ = solve_step(model, prob, lin, family,
                                       _worst(lin.ratios.ravel(), 4), np.zeros(0, int),
                                       1.0, settings)

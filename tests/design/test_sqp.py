@@ -63,7 +63,7 @@ def test_deterministic_for_fixed_seed(grid, fr):
 
 def test_eigenvalue_gradients_match_finite_differences(grid, fr):
     target = design_target("SC-4")
-    problem = _Problem(target, grid, fr, "Jt", 16.0, "wheelbase", 1e-3)
+    problem = _Problem(target, grid, fr, "Jt", 16.0, "wheelbase")
     z = target.z_from({"c1": 10.0, "c2": 3.3, "k": 416.0, "b": 0.667})
     analytic = problem.jt_jac(z, 30.0)[:, :-1]
     base = problem.jt_margins(z, 30.0)

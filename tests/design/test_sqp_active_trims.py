@@ -40,7 +40,7 @@ def test_violated_trims_are_added(grid, fr):
     """Starting from a J_f set that misses the worst trim, the loop must add it: the
     result's J is the maximum over every trim (checked independently)."""
     target = design_target("SC-3")
-    problem = sqp._Problem(target, grid, fr, "Jf", sqp.GAMMA, "wheelbase", sqp.STABILITY_MARGIN)
+    problem = sqp._Problem(target, grid, fr, "Jf", sqp.GAMMA, "wheelbase")
     z0 = target.z_from({"b": 0.3, "k": 900.0, "c": 12.0})
     problem.t0 = float(problem.jf_all(z0).max())
     problem.enforce_stability = False
@@ -53,7 +53,7 @@ def test_violated_trims_are_added(grid, fr):
 
 def test_restart_polish_never_worse(grid, fr):
     target = design_target("SC-2")
-    problem = sqp._Problem(target, grid, fr, "Jf", sqp.GAMMA, "wheelbase", sqp.STABILITY_MARGIN)
+    problem = sqp._Problem(target, grid, fr, "Jf", sqp.GAMMA, "wheelbase")
     z = target.z_from({"k": 300.0, "c": 8.0, "b": 0.2})
     final, ok = sqp._verified(problem, z)
     assert ok

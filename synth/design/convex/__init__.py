@@ -37,6 +37,7 @@ from synth.design.convex.starts import (
 from synth.design.criteria import (
     GAMMA, evaluate_admittance, jf_from_response, normalise_criterion, stability,
 )
+from synth.design.stability import DEFAULT_RULE, StabilityRule
 from synth.errors import InfeasibleError, ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.pr import is_positive_real
@@ -132,7 +133,8 @@ class DamperScan:
 
 
 def damper_scan(grid: ModelGrid, fr: FrequencyResponseSet, gamma: float = GAMMA,
-                road: str = "wheelbase", count: int = 61) -> DamperScan:
+                road: str = "wheelbase", count: int = 61,
+                rule: StabilityRule = DEFAULT_RULE) -> DamperScan:
     """The best stabilising pure damper on a log scan, refined once (never raises).
 
     The scan spans 10⁻² … 10² times c₀ = 1/median|jωG| over the design band (a damper of
@@ -143,9 +145,9 @@ def damper_scan(grid: ModelGrid, fr: FrequencyResponseSet, gamma: float = GAMMA,
     c0 = 1.0 / float(np.median(np.abs(1j * fr.omega[None, :] * fr.G)))
     grid_c = c0 * np.geomspace(1e-2, 1e2, count)
     best: tuple[float, float] | None = None
-    least = (np.nan, np.inf)           # (c, worst real part) of the least unstable damper
+    least = (np.nan, np.inf)           # (c, −margin) of the least unstable damper
     tried = 0
-    screen = StabilityScreen(grid)
+    screen = StabilityScreen(grid, rule)
     for _ in range(2):
         J = np.atleast_1d(jf_from_response(grid_c[:, None] * np.ones(fr.omega.size), fr,
                                            gamma, road).J)
@@ -154,14 +156,14 @@ def damper_scan(grid: ModelGrid, fr: FrequencyResponseSet, gamma: float = GAMMA,
             tried += 1
             st = None
             if screen.small is not None:      # the cheap check on the sentinel trims first
-                st = stability(screen.small, [grid_c[i]], [1.0])
+                st = stability(screen.small, [grid_c[i]], [1.0], rule)
             if st is None or st.stable:
-                st = stability(grid, [grid_c[i]], [1.0])
+                st = stability(grid, [grid_c[i]], [1.0], rule)
             if st.stable:
                 found = (float(grid_c[i]), float(J[i]))
                 break
-            if st.worst_real_part < least[1]:
-                least = (float(grid_c[i]), float(st.worst_real_part))
+            if -st.margin < least[1]:
+                least = (float(grid_c[i]), float(-st.margin))
             if best is not None and tried > 2 * count:
                 break                  # refinement: the coarse optimum stays the answer
         if found is not None and (best is None or found[1] < best[1]):
@@ -177,12 +179,13 @@ def damper_scan(grid: ModelGrid, fr: FrequencyResponseSet, gamma: float = GAMMA,
 
 
 def best_damper(grid: ModelGrid, fr: FrequencyResponseSet, gamma: float = GAMMA,
-                road: str = "wheelbase", count: int = 61) -> tuple[float, float]:
+                road: str = "wheelbase", count: int = 61,
+                rule: StabilityRule = DEFAULT_RULE) -> tuple[float, float]:
     """(c, J_f) of the best stabilising pure damper (see :func:`damper_scan`).
 
     Raises InfeasibleError if no scanned damper stabilises the grid.
     """
-    scan = damper_scan(grid, fr, gamma, road, count)
+    scan = damper_scan(grid, fr, gamma, road, count, rule)
     if not scan.stable:
         raise InfeasibleError(f"no pure damper on the scan ({scan.tried} values, c in "
                               f"{scan.c_range[0]:.3g} … {scan.c_range[1]:.3g} N·m·s/rad) "
@@ -195,7 +198,8 @@ def optimize_convex(network: Any = None, grid: ModelGrid | None = None,
                     order: int | None = None, starts: Sequence[Any] = (),
                     gamma: float = GAMMA, road: str = "wheelbase",
                     restarts: int | None = None, settings: ConvexSettings | None = None,
-                    sqp: Any = "auto", seed: int = 0) -> ConvexResult:
+                    sqp: Any = "auto", seed: int = 0,
+                    rule: StabilityRule = DEFAULT_RULE) -> ConvexResult:
     """Minimise J_f over a family of PR admittances by iterative convex approximation.
 
     ``network``: "SC-2", "SC-3", "SC-4" (fixed structure), "SC-5" (all PR biquadratics),
@@ -247,9 +251,9 @@ def optimize_convex(network: Any = None, grid: ModelGrid | None = None,
         restarts = 17 if family.fixed_structure else 2
     if family.fixed_structure:
         settings = replace(settings, keep=max(settings.keep, 2))
-    sqp_info, sqp_starts = sqp_warm_start(family, grid, fr, sqp, gamma, road)
+    sqp_info, sqp_starts = sqp_warm_start(family, grid, fr, sqp, gamma, road, rule)
     t0 = time.perf_counter()
-    prob = problem_for(grid, fr, family, gamma, road, settings)
+    prob = problem_for(grid, fr, family, gamma, road, settings, rule)
     given = [as_admittance(s) for s in starts] + sqp_starts
     generated, tried = generated_starts(family, grid, fr, prob, gamma, road, restarts, seed)
     try:
@@ -263,7 +267,8 @@ def optimize_convex(network: Any = None, grid: ModelGrid | None = None,
 
 
 def sqp_warm_start(family: Family, grid: ModelGrid, fr: FrequencyResponseSet, sqp: Any,
-                   gamma: float, road: str) -> tuple[dict | None, list]:
+                   gamma: float, road: str, rule: StabilityRule = DEFAULT_RULE
+                   ) -> tuple[dict | None, list]:
     """({"J", "time_s", "stable", "source"}, [(num, den)]) of the SQP warm start.
 
     ``sqp``: "auto" (SC-2 … SC-4: SQP with its default starts), "run" (also SC-5),
@@ -286,7 +291,7 @@ def sqp_warm_start(family: Family, grid: ModelGrid, fr: FrequencyResponseSet, sq
         starts = [hand_start(design_target(name))[1]] if sqp == "hand" else None
         t = time.perf_counter()
         res = optimize_network(name, grid, fr, "Jf", starts=starts, n_random=0, gamma=gamma,
-                               road=road, raise_if_infeasible=False)
+                               road=road, rule=rule, raise_if_infeasible=False)
         sqp, source = res.to_dict(), (f"computed (synth.design.sqp, "
                                       f"{'hand start only' if starts else 'default starts'}, "
                                       "n_random=0)")
@@ -330,7 +335,7 @@ def generated_starts(family: Family, grid: ModelGrid, fr: FrequencyResponseSet, 
     computed once and re-embedded in each degree."""
     cache = {} if cache is None else cache
     if "scan" not in cache:
-        cache["scan"] = damper_scan(grid, fr, gamma, road)
+        cache["scan"] = damper_scan(grid, fr, gamma, road, rule=prob.rule)
     scan = cache["scan"]
     c = scan.c if np.isfinite(scan.c) else float(np.sqrt(np.prod(scan.c_range)))
     words = (f"the damper scan ({scan.tried} dampers, c in {scan.c_range[0]:.3g} … "
@@ -359,7 +364,7 @@ def generated_starts(family: Family, grid: ModelGrid, fr: FrequencyResponseSet, 
     if key not in cache:
         cache[key] = polish_network_starts(grid, fr, nets, restarts + 1, family.degree,
                                            prob.omega_s, gamma, road,
-                                           networks=max(3, restarts + 1))
+                                           networks=max(3, restarts + 1), rule=prob.rule)
     polished, plog = cache[key]
     polished = [replace(p, num=a, den=b) for p in polished
                 for a, b in [embed(p.num, p.den, family.degree, prob.omega_s, False)]]
@@ -370,7 +375,7 @@ def generated_starts(family: Family, grid: ModelGrid, fr: FrequencyResponseSet, 
     cands += nets + notches + randoms
     left = [s for s in cands if s.group not in {p.group for p in polished}]
     picked, log = pick_starts(grid, fr, left, restarts + 1 - len(polished), gamma, road,
-                              exhaustive=not scan.stable)
+                              exhaustive=not scan.stable, rule=prob.rule)
     picked = polished + picked
     if scan.stable and not any(p.group == "damper" for p in picked):
         picked = picked[:restarts] + [cands[0]]        # keep the damper: the safe start
@@ -384,7 +389,8 @@ def generated_starts(family: Family, grid: ModelGrid, fr: FrequencyResponseSet, 
     for group in (notches, randoms) if extra_classes else ():
         if {id(p) for p in picked} & {id(g) for g in group}:
             continue
-        one, more = pick_starts(grid, fr, group, 1, gamma, road, exhaustive=not scan.stable)
+        one, more = pick_starts(grid, fr, group, 1, gamma, road, exhaustive=not scan.stable,
+                                rule=prob.rule)
         picked += one
         for k in ("candidates", "checked", "admissible"):
             log[k] += more[k]
@@ -432,7 +438,7 @@ def best_of_runs(family: Family, grid: ModelGrid, fr: FrequencyResponseSet,
     def runner(start, how: ConvexSettings) -> ConvexRun:
         if family.fixed_structure:
             return run_structured(grid, fr, family, start, prob, how)
-        return run_convex(grid, fr, family, start, gamma, road, how, prob)
+        return run_convex(grid, fr, family, start, gamma, road, how, prob, prob.rule)
 
     screen = replace(settings, max_steps=settings.screen_steps)
     runs: list[tuple[ConvexRun, int]] = []
@@ -459,7 +465,7 @@ def best_of_runs(family: Family, grid: ModelGrid, fr: FrequencyResponseSet,
             run = _chain(run, runner((run.num, run.den), settings))
         if family.fixed_structure:    # polish the block-affine result by Y / 1/Y steps
             polish = run_convex(grid, fr, family, (run.num, run.den), gamma, road,
-                                replace(settings, steps="alternate"), prob)
+                                replace(settings, steps="alternate"), prob, prob.rule)
             polish.params = family.element_values(polish.num, polish.den)
             run = _chain(run, polish)
         log[i].update(J=run.J, steps=len(run.steps), time_s=run.time_s, stop=run.stop_reason)
@@ -471,7 +477,7 @@ def best_of_runs(family: Family, grid: ModelGrid, fr: FrequencyResponseSet,
     for run in sorted(finals, key=lambda r: r.J):
         try:
             result = verified_result(family, grid, fr, run, gamma, road, log,
-                                     time.perf_counter() - t0)
+                                     time.perf_counter() - t0, prob.rule)
         except InfeasibleError as exc:
             failures.append(f"a run ending at J_f {run.J:.6g} failed verification: {exc}")
             continue
@@ -489,7 +495,8 @@ def _chain(first: ConvexRun, second: ConvexRun) -> ConvexRun:
 
 
 def verified_result(family: Family, grid: ModelGrid, fr: FrequencyResponseSet, run: ConvexRun,
-                    gamma: float, road: str, log: list[dict], elapsed: float) -> ConvexResult:
+                    gamma: float, road: str, log: list[dict], elapsed: float,
+                    rule: StabilityRule = DEFAULT_RULE) -> ConvexResult:
     """Re-evaluate ``run`` with the criteria module and the exact PR test; fail loudly.
 
     The internal J_f (the constraint functions of the steps) and the criteria module's
@@ -507,9 +514,10 @@ def verified_result(family: Family, grid: ModelGrid, fr: FrequencyResponseSet, r
         from synth.networks import named_network
         num, den = named_network(family.name).admittance(params)
         tol = 1e-6                # the family relations hold to the solver's accuracy
-    ev = evaluate_admittance(num, den, None, grid, fr, "Jf", gamma, road)
+    ev = evaluate_admittance(num, den, None, grid, fr, "Jf", gamma, road, rule)
     if not ev.stable:
-        raise InfeasibleError(f"internal error: the convex result is not stable ({ev.to_dict()})")
+        raise InfeasibleError("internal error: the convex result fails the stability rule "
+                              f"({ev.stability.describe()})")
     if not is_positive_real(num, den).positive_real:
         raise InfeasibleError("internal error: the convex result is not positive-real")
     if abs(ev.J - run.J) > tol * ev.J:
@@ -521,7 +529,8 @@ def verified_result(family: Family, grid: ModelGrid, fr: FrequencyResponseSet, r
                         params=params, starts=log, steps=run.steps, time_s=elapsed,
                         detail={"order": family.degree, "J_start": run.J_start,
                                 "stop": run.stop_reason,
-                                "worst_real_part": ev.stability.worst_real_part})
+                                "worst_real_part": ev.stability.worst_real_part,
+                                "stability": ev.stability.to_dict()})
 
 
 from synth.design.convex.bound import OrderCurve, order_bound, order_chain  # noqa: E402

@@ -79,7 +79,9 @@ import numpy as np
 
 from synth.design.convex.families import Family
 from synth.design.convex.sos import even_part_matrix, nonnegative_polynomial_constraints
+from synth.design.convex.starts import StabilityScreen
 from synth.design.criteria import GAMMA, ROADS, check_compatible, stability
+from synth.design.stability import DEFAULT_RULE, StabilityRule, slow_bounds
 from synth.errors import InfeasibleError, ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.pr import is_positive_real
@@ -124,6 +126,7 @@ class ConvexSettings:
     time_limit: float = 120.0
     stability_margin: float = 0.02
     stability_band: tuple[float, float, int] = (0.7, 300.0, 300)
+    slow_band: tuple[float, float, int] = (0.01, 300.0, 240)
     trust_radius: float = 0.5
     max_trust_radius: float = 4.0
     min_trust_radius: float = 1e-5
@@ -183,8 +186,9 @@ class ConvexRun:
 # ---------------------------------------------------------------------------- plant samples
 @dataclass(frozen=True)
 class Samples:
-    """One set of (model, frequency) pairs: ``H[i, f]`` = jω_f G_i(jω_f) (rad/(N·m·s)),
-    ``weight[i, f]`` (W, or 1), ``V[f]`` = powers (jω_f/ω_s)^(m−1) … 1."""
+    """One set of (model, point) pairs: ``H[i, f]`` = s_f G_i(s_f) (rad/(N·m·s)),
+    ``weight[i, f]`` (W, or 1), ``V[f]`` = powers (s_f/ω_s)^(m−1) … 1 — or ``V[i, f]``
+    when the points differ per model (the shifted lines of clause (b)).  ``omega``: Im s_f."""
 
     H: np.ndarray
     weight: np.ndarray
@@ -192,9 +196,15 @@ class Samples:
     omega: np.ndarray
 
     def psi(self, n: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(D(jω_f), N(jω_f), ψ[i, f]) at scaled coefficients (n, d)."""
+        """(D(s_f), N(s_f), ψ[i, f]) at scaled coefficients (n, d)."""
         Dv, Nv = self.V @ d, self.V @ n
+        if self.V.ndim == 3:
+            return Dv, Nv, Dv + self.H * Nv
         return Dv, Nv, Dv[None, :] + self.H * Nv[None, :]
+
+    def powers(self, i: np.ndarray, f: np.ndarray) -> np.ndarray:
+        """Rows of V of the pairs (i, f)."""
+        return self.V[i, f] if self.V.ndim == 3 else self.V[f]
 
 
 @dataclass(frozen=True)
@@ -206,6 +216,9 @@ class Problem:
     omega_s: float
     size: int
     screen: Any = None      # StabilityScreen of the grid (eigenvalue pre-check, see below)
+    #: powers (jω/ω_s)^(m−1) … 1 on the imaginary-axis stability frequencies (Hurwitz rows)
+    hurwitz_V: np.ndarray | None = None
+    rule: StabilityRule = DEFAULT_RULE
 
     def ratios(self, n: np.ndarray, d: np.ndarray) -> np.ndarray:
         """The J_f terms W|D|/|ψ| (n_models, n_freq); inf where ψ = 0."""
@@ -216,8 +229,10 @@ class Problem:
 
 def problem_for(grid: ModelGrid, fr: FrequencyResponseSet, family: Family,
                 gamma: float = GAMMA, road: str = "wheelbase",
-                settings: "ConvexSettings | None" = None) -> Problem:
-    """Samples for runs on one plant: design pairs of ``fr``, stability pairs of ``grid``."""
+                settings: "ConvexSettings | None" = None,
+                rule: StabilityRule = DEFAULT_RULE) -> Problem:
+    """Samples for runs on one plant: design pairs of ``fr``; stability pairs of ``grid``
+    on the imaginary axis and, for clause (b), on each model's line Re s = β_m."""
     settings = settings or ConvexSettings()
     if road not in ROADS:
         raise ParameterError(f"road must be one of {ROADS}, got {road!r}")
@@ -234,10 +249,28 @@ def problem_for(grid: ModelGrid, fr: FrequencyResponseSet, family: Family,
     lo, hi, count = settings.stability_band
     om = np.unique(np.concatenate([np.geomspace(lo, hi, int(count)), fr.omega]))
     Gs = grid.frequency_response(om, output=0)[..., 0]
-    from synth.design.convex.starts import StabilityScreen
+    axis = samples(Gs, om, np.ones(Gs.shape))
+    stab = _with_slow_lines(axis, grid, omega_s, m, settings, rule)
     return Problem(perf=samples(fr.G, fr.omega, np.maximum(np.abs(P), gamma)),
-                   stab=samples(Gs, om, np.ones(Gs.shape)), omega_s=omega_s, size=m,
-                   screen=StabilityScreen(grid))
+                   stab=stab, omega_s=omega_s, size=m, screen=StabilityScreen(grid, rule),
+                   hurwitz_V=axis.V, rule=rule)
+
+
+def _with_slow_lines(axis: Samples, grid: ModelGrid, omega_s: float, m: int,
+                     settings: "ConvexSettings", rule: StabilityRule) -> Samples:
+    """The axis samples joined by clause (b)'s: s = β_m + jω on each model's own line,
+    β_m = max(0, ρ_nom) + τ (see the module docstring, "Stability")."""
+    lo, hi, count = settings.slow_band
+    om = np.concatenate([[0.0], np.geomspace(lo, hi, int(count))])
+    beta = slow_bounds(grid, rule)
+    pts = beta[:, None] + 1j * om[None, :]                          # (models, freq)
+    H = pts * grid.response_at(pts, output=0)[..., 0]
+    V = (pts / omega_s)[..., None] ** np.arange(m - 1, -1, -1)        # (models, freq, m)
+    Va = np.broadcast_to(axis.V, (len(grid),) + axis.V.shape)
+    return Samples(H=np.concatenate([axis.H, H], axis=1),
+                   weight=np.ones((len(grid), axis.H.shape[1] + om.size)),
+                   V=np.concatenate([Va, V], axis=1),
+                   omega=np.concatenate([axis.omega, om]))
 
 
 def _scale(p: np.ndarray, omega_s: float) -> np.ndarray:
@@ -270,7 +303,8 @@ def linearise(prob: Problem, n: np.ndarray, d: np.ndarray) -> Linearisation:
     ratios = prob.perf.weight * np.abs(Dv)[None, :] / np.abs(psi)
     J = float(ratios.max())
     u_perf = np.conj(psi) / (np.abs(psi) * prob.perf.weight * np.abs(Dv)[None, :] / J)
-    Ds, _, psis = prob.stab.psi(n, d)
+    _, _, psis = prob.stab.psi(n, d)
+    Ds = prob.hurwitz_V @ d
     return Linearisation(n, d, J, u_perf, np.abs(Dv), np.conj(psis) / np.abs(psis) ** 2,
                          np.conj(Ds) / np.abs(Ds) ** 2, ratios, _balance(Nv, Dv))
 
@@ -288,7 +322,7 @@ def _balance(Nv: np.ndarray, Dv: np.ndarray) -> float:
 def _rows(S: Samples, u: np.ndarray, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Linear rows (coefficients of n, of d) of Re(u ψ) at flat pair indices ``idx``."""
     i, f = np.divmod(idx, S.H.shape[1])
-    uv = u[i, f][:, None] * S.V[f]
+    uv = u[i, f][:, None] * S.powers(i, f)
     return (uv * S.H[i, f][:, None]).real, uv.real
 
 
@@ -541,7 +575,7 @@ def _hurwitz_rows(model: StepModel, lin: Linearisation) -> np.ndarray:
 def run_convex(grid: ModelGrid, fr: FrequencyResponseSet, family: Family,
                start: tuple[np.ndarray, np.ndarray], gamma: float = GAMMA,
                road: str = "wheelbase", settings: ConvexSettings | None = None,
-               problem: Problem | None = None) -> ConvexRun:
+               problem: Problem | None = None, rule: StabilityRule = DEFAULT_RULE) -> ConvexRun:
     """Convex steps from ``start`` = (num, den) (physical, highest power first).
 
     The start must be PR, in the family and stabilising (else :class:`InfeasibleError`);
@@ -551,7 +585,7 @@ def run_convex(grid: ModelGrid, fr: FrequencyResponseSet, family: Family,
     settings = settings or ConvexSettings()
     t_start = time.perf_counter()
     m = family.size
-    prob = problem or problem_for(grid, fr, family, gamma, road, settings)
+    prob = problem or problem_for(grid, fr, family, gamma, road, settings, rule)
     n = _scale(_pad_to(start[0], m), prob.omega_s)
     d = _scale(_pad_to(start[1], m), prob.omega_s)
     lead = np.abs(d).max()
@@ -565,7 +599,7 @@ def run_convex(grid: ModelGrid, fr: FrequencyResponseSet, family: Family,
     run = ConvexRun(num=np.empty(0), den=np.empty(0), J=lin.J, J_start=lin.J)
     kinds = ("Y", "1/Y") if (settings.steps == "alternate" or family.fixed_structure) \
         else ("joint",)
-    models = {k: StepModel(k, family, settings, prob.stab.V) for k in kinds}
+    models = {k: StepModel(k, family, settings, prob.hurwitz_V) for k in kinds}
     active = {k: np.zeros(0, dtype=int) for k in kinds}
     active_s = {k: np.zeros(0, dtype=int) for k in kinds}
     radius, history = settings.trust_radius, [lin.J]
@@ -665,16 +699,15 @@ def _admissible(grid: ModelGrid, prob: Problem, n: np.ndarray, d: np.ndarray
     st = None
     if screen is not None and screen.small is not None:
         screen.pre += 1
-        st = stability(screen.small, num, den)
+        st = stability(screen.small, num, den, prob.rule)
     if st is None or st.stable:
-        st = stability(grid, num, den)
+        st = stability(grid, num, den, prob.rule)
         if screen is not None:
             screen.full += 1
             if not st.stable:
                 screen.add(st.model_index)
     if not st.stable:
-        return False, (f"unstable mode {st.eigenvalue:.4g} at roll {st.roll_deg} deg, "
-                       f"speed {st.speed} m/s")
+        return False, f"stability rule: {st.describe()}"
     return True, ""
 
 

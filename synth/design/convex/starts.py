@@ -39,6 +39,7 @@ from typing import Sequence
 import numpy as np
 
 from synth.design.criteria import GAMMA, jf_from_response, stability
+from synth.design.stability import DEFAULT_RULE, StabilityRule
 from synth.errors import ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.pr import is_positive_real
@@ -232,8 +233,8 @@ class StabilityScreen:
     admit an unstable design.  ``full`` and ``pre`` count the checks.
     """
 
-    def __init__(self, grid: ModelGrid, sentinels: int = 40):
-        self.grid = grid
+    def __init__(self, grid: ModelGrid, rule: StabilityRule = DEFAULT_RULE, sentinels: int = 40):
+        self.grid, self.rule = grid, rule
         idx = np.unique(np.round(np.linspace(0, len(grid) - 1, min(sentinels, len(grid)))))
         self.index = idx.astype(int)
         self.small = grid.subset(self.index) if idx.size < len(grid) else None
@@ -253,20 +254,21 @@ class StabilityScreen:
     def full_check(self, num: np.ndarray, den: np.ndarray):
         """Stability on the whole grid (a :class:`~synth.design.criteria.StabilityResult`)."""
         self.full += 1
-        return stability(self.grid, num, den)
+        return stability(self.grid, num, den, self.rule)
 
     def stable(self, num: np.ndarray, den: np.ndarray) -> bool:
         if self.small is not None:
             self.pre += 1
-            if not stability(self.small, num, den).stable:
+            if not stability(self.small, num, den, self.rule).stable:
                 return False
         self.full += 1
-        return stability(self.grid, num, den).stable
+        return stability(self.grid, num, den, self.rule).stable
 
 
 def pick_starts(grid: ModelGrid, fr: FrequencyResponseSet, candidates: Sequence[Start],
                 count: int, gamma: float = GAMMA, road: str = "wheelbase",
-                tries: int = 12, exhaustive: bool = False) -> tuple[list[Start], dict]:
+                tries: int = 12, exhaustive: bool = False,
+                rule: StabilityRule = DEFAULT_RULE) -> tuple[list[Start], dict]:
     """Up to ``count`` admissible (PR, stabilising) starts, one per group, best groups first.
 
     Returns (starts, log) with ``log`` = {"candidates", "groups", "checked", "admissible"}
@@ -293,7 +295,7 @@ def pick_starts(grid: ModelGrid, fr: FrequencyResponseSet, candidates: Sequence[
     log["groups"] = len(groups)
     chosen: list[Start] = []
     done: set[str] = set()
-    screen = StabilityScreen(grid)
+    screen = StabilityScreen(grid, rule)
 
     def admissible(i: int) -> bool:
         c = candidates[i]
@@ -329,7 +331,8 @@ def polish_network_starts(grid: ModelGrid, fr: FrequencyResponseSet,
                           candidates: Sequence[Start], count: int, degree: int,
                           omega_s: float, gamma: float = GAMMA, road: str = "wheelbase",
                           networks: int = 6, iterations: int = 30, first_step: float = 4.0,
-                          min_step: float = 1.03, tries: int = 2, rounds: int = 4
+                          min_step: float = 1.03, tries: int = 2, rounds: int = 4,
+                          rule: StabilityRule = DEFAULT_RULE
                           ) -> tuple[list[Start], dict]:
     """Up to ``count`` stabilising optima of small networks' element values, best first.
 
@@ -364,7 +367,7 @@ def polish_network_starts(grid: ModelGrid, fr: FrequencyResponseSet,
     if not with_values or count <= 0:
         return [], log
     nets = {c.network: parse(c.network) for c in with_values}
-    screen = StabilityScreen(grid)
+    screen = StabilityScreen(grid, rule)
 
     def batched_J(pairs: list[tuple[str, np.ndarray]]) -> np.ndarray:
         log["evaluations"] += len(pairs)
@@ -381,7 +384,7 @@ def polish_network_starts(grid: ModelGrid, fr: FrequencyResponseSet,
         if screen.small is None:
             return screen.stable(num, den)
         screen.pre += 1
-        return bool(stability(screen.small, num, den).stable)
+        return bool(stability(screen.small, num, den, screen.rule).stable)
 
     coarse = batched_J([(c.network, np.log(c.values)) for c in with_values])
     members: dict[str, list[int]] = {}

@@ -133,7 +133,7 @@ def run_structured(grid, fr, family: Family, start: tuple[np.ndarray, np.ndarray
         raise InfeasibleError(f"the start is not admissible: {why}")
     lin = linearise(prob, n, d)
     run = ConvexRun(num=np.empty(0), den=np.empty(0), J=lin.J, J_start=lin.J)
-    models = [StepModel("block", family, settings, prob.stab.V, len(b)) for b in structure.blocks]
+    models = [StepModel("block", family, settings, prob.hurwitz_V, len(b)) for b in structure.blocks]
     active = [np.zeros(0, dtype=int) for _ in models]
     active_s = [np.zeros(0, dtype=int) for _ in models]
     radius, history = settings.trust_radius, [lin.J]
