@@ -111,68 +111,31 @@ def optimize_sc5(subject: str, grid: ModelGrid, fr: FrequencyResponseSet, *, cri
     return best | {"candidates": candidates}
 
 
-#: Seed of the order chain's generated PR starts: ``synth bound``'s default, so the
-#: search's order-n points are the numbers ``synth bound --order n`` prints.
-BOUND_SEED = 0
-
-
-#: The second chain the order-n references climb beside ``synth bound``'s direct one:
-#: the same degrees and seed with the curve's PR approximation (λ = |Y_k|) and extra
-#: notch/random start classes (``synth bound --curve`` without its SQP starts).  Measured
-#: on the shipped plant (quiet, degrees 1-4): direct 28.939, 24.094, 21.530, 21.530 in
-#: 22 s; this one 29.738, 24.011, 20.921, 20.610 in 36 s.  Neither dominates, so each
-#: degree takes the better of the two (still non-increasing: both chains are).
-BALANCED_CHAIN = {"pr_balance": "admittance", "extra_classes": True}
-
-
 def optimize_order(subject: str, grid: ModelGrid, fr: FrequencyResponseSet, *, criterion: str,
                    seed: int, n_starts: int, max_iter: int) -> dict[str, Any]:
-    """The order-n curve up to ``subject`` "order:N": best J_f over the PR admittances of
-    McMillan degree ≤ n for n = 1 … N.
-
-    Two chains of degrees are climbed (degree n starts from degree n − 1's optimum, so
-    each never increases): ``synth bound --order N``'s direct chain
-    (:func:`synth.design.convex.order_chain`) and the same chain with
-    :data:`BALANCED_CHAIN`'s settings; each degree keeps the lower verified J_f of the
-    two (``chain_variant`` says which), a sequence that never increases either.  One task
-    computes both chains, so no lower degree is paid for twice.
+    """The order-n curve up to ``subject`` "order:N": :func:`synth.design.convex.order_best`
+    (the project's one answer per degree, also what ``synth bound --order N`` prints).
 
     Returns degree N's point in the task contract, the lower degrees' points under
     ``chain`` (``order``, ``J``, ``stable``, ``worst``, ``numerator``, ``denominator``,
     ``chain_variant``; the runner stores each as its own ``order-n`` reference).  The
-    wall-clock limit is lifted (the result must not depend on the load), and the chains
-    use ``synth bound``'s seed, not the task's.
+    wall-clock limit is lifted (the result must not depend on the load); the task's seed,
+    starts and iterations are not used (the answer must not depend on them).
     """
-    from synth.design.convex import ConvexSettings, order_chain
-    from synth.design.convex.bound import DIRECT, order_bound
+    from synth.design.convex import ConvexSettings, order_best
 
     order = order_of(subject)
     if criterion != "Jf":
         raise SynthError("the order-n curve is computed for J_f only (convex method)")
-    settings = ConvexSettings(time_limit=math.inf)
-    direct = order_chain(grid, fr, order, settings=settings, seed=BOUND_SEED)
-    balanced = order_bound(grid, fr, range(1, order + 1), settings=settings,
-                           seed=BOUND_SEED, **{**DIRECT, **BALANCED_CHAIN})
-    points = [_better_point(_order_point(a) | {"chain_variant": "direct"},
-                            _order_point(b) | {"chain_variant": "balanced"})
-              for a, b in zip(direct.points, balanced.points)]
+    curve = order_best(grid, fr, order, settings=ConvexSettings(time_limit=math.inf))
+    points = [_order_point(p) | {"chain_variant": p["chain_variant"]} for p in curve.points]
     top = points[-1]
-    timing = {"time_s": direct.time_s + balanced.time_s,
-              "chain_time_s": [(a.get("time_s") or 0.0) + (b.get("time_s") or 0.0)
-                               for a, b in zip(direct.points, balanced.points)]}
+    timing = {"time_s": curve.time_s,
+              "chain_time_s": [p.get("time_s") or 0.0 for p in curve.points]}
     return {"J": top["J"], "params": {}, "stable": top["stable"], "worst": top["worst"],
             "order": order, "method": "convex", "numerator": top["numerator"],
             "denominator": top["denominator"], "chain_variant": top["chain_variant"],
-            "chain": points[:-1], "notes": list(direct.notes) + list(balanced.notes),
-            "timing": timing}
-
-
-def _better_point(a: dict[str, Any], b: dict[str, Any]) -> dict[str, Any]:
-    """The stable point of lower J_f (``a`` on a tie: the direct chain, synth bound's)."""
-    def key(p: dict[str, Any]) -> tuple[bool, float]:
-        finite = p["stable"] and math.isfinite(p["J"])
-        return (not finite, p["J"] if finite else math.inf)
-    return b if key(b) < key(a) else a
+            "chain": points[:-1], "notes": list(curve.notes), "timing": timing}
 
 
 def order_of(subject: str) -> int:

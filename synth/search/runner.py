@@ -46,6 +46,7 @@ from typing import Any, Iterable, Mapping, Protocol, Sequence
 from tqdm import tqdm
 
 from synth import __version__
+from synth.design.stability import DEFAULT_RULE
 from synth.errors import SynthError
 from synth.lti import FrequencyResponseSet, ModelGrid, version_key
 from synth.networks import NAMED_NETWORKS, Network, parse
@@ -64,9 +65,10 @@ CRITERIA = ("Jf", "Jt")
 PARENT_STARTS_VERSION = "parents-2"
 #: Part of the result settings: how the order-n references are computed ("chain": one
 #: task climbing degrees 1 … N as `synth bound` does, best of two chains per degree,
-#: :data:`synth.search.methods.BALANCED_CHAIN`; "chain-1": the direct chain only;
+#: :data:`synth.design.convex.bound.BALANCED_CHAIN`, both under the stability rule since
+#: "chain-3"; "chain-1": the direct chain only;
 #: before, one cold run per degree).
-ORDER_CURVE_VERSION = "chain-2"
+ORDER_CURVE_VERSION = "chain-3"
 
 
 class SearchError(SynthError, ValueError):
@@ -148,7 +150,9 @@ class SearchSpec:
                 "n_starts": self.n_starts, "max_iter": self.max_iter, "seed": self.seed,
                 "frequencies": frequency_key(fr), "n_frequencies": int(len(fr.omega)),
                 "parent_starts": PARENT_STARTS_VERSION if self.uses_parent_starts else None,
-                "order_curve": ORDER_CURVE_VERSION if self.curve_orders else None}
+                "order_curve": ORDER_CURVE_VERSION if self.curve_orders else None,
+                # results judged by another stability rule are not reused
+                "stability_rule": DEFAULT_RULE.to_dict()}
 
 
 @dataclass

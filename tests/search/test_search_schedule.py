@@ -115,7 +115,7 @@ def test_the_search_order_curve_is_the_better_of_two_chains_per_degree(grid):
     23.076; degree 3 both 20.7056), and the chain beats a cold degree-3 run (the search's
     former order-3 task)."""
     from synth.design.convex import ConvexSettings, order_chain
-    from synth.design.convex.bound import DIRECT, order_bound
+    from synth.design.convex.bound import BALANCED_CHAIN, DIRECT, order_bound
     from synth.lti import FrequencyResponseSet
 
     fr = FrequencyResponseSet.from_grid(grid)
@@ -124,7 +124,7 @@ def test_the_search_order_curve_is_the_better_of_two_chains_per_degree(grid):
     settings = ConvexSettings(time_limit=math.inf)
     direct = [p["J"] for p in order_chain(grid, fr, 3, settings=settings, seed=0).points]
     balanced = [p["J"] for p in order_bound(grid, fr, range(1, 4), settings=settings, seed=0,
-                                            **{**DIRECT, **methods.BALANCED_CHAIN}).points]
+                                            **{**DIRECT, **BALANCED_CHAIN}).points]
     got = [p["J"] for p in out["chain"]] + [out["J"]]
     assert got == [min(a, b) for a, b in zip(direct, balanced)]
     assert balanced[1] < direct[1] * (1 - 1e-3)          # the second chain matters here

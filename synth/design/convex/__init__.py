@@ -44,7 +44,7 @@ from synth.pr import is_positive_real
 
 __all__ = [
     "ConvexResult", "ConvexSettings", "StepRecord", "optimize_convex", "best_damper",
-    "family_for", "order_bound", "order_chain", "OrderCurve", "DamperScan", "damper_scan",
+    "family_for", "order_best", "order_bound", "order_chain", "OrderCurve", "DamperScan", "damper_scan",
     "pr_constraints_sos", "pr_constraints_kyp", "min_real_part_sos", "min_real_part_kyp",
 ]
 
@@ -533,4 +533,4 @@ def verified_result(family: Family, grid: ModelGrid, fr: FrequencyResponseSet, r
                                 "stability": ev.stability.to_dict()})
 
 
-from synth.design.convex.bound import OrderCurve, order_bound, order_chain  # noqa: E402
+from synth.design.convex.bound import OrderCurve, order_best, order_bound, order_chain  # noqa: E402

@@ -1,8 +1,9 @@
 """The order-n curve: the best J_f found over PR admittances of McMillan degree ≤ n.
 
-Public: :func:`order_chain` (every degree 1 … N in one call, as ``synth bound --order N``
-computes it; ``full=True`` for the curve's settings) and :func:`order_bound` (the
-general form: any set of orders, every setting).
+Public: :func:`order_best` (the project's one answer per degree: the better of two
+chains, what ``synth bound``, the search's order references and paper/ print),
+:func:`order_chain` (one chain of degrees 1 … N; ``full=True`` for the curve's settings
+with SQP and network starts) and :func:`order_bound` (the general form).
 
 For n = 1, 2, … the convex method (:func:`synth.design.convex.optimize_convex`'s
 machinery) is run from the best design of degree n − 1 multiplied by a cancelling factor
@@ -65,7 +66,8 @@ from synth.design.criteria import GAMMA
 from synth.errors import InfeasibleError, ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid
 
-__all__ = ["OrderCurve", "order_bound", "order_chain", "pad_with_factor", "DIRECT"]
+__all__ = ["OrderCurve", "order_best", "order_bound", "order_chain", "pad_with_factor", "DIRECT",
+           "BALANCED_CHAIN", "best_of_chains"]
 
 #: Settings of the direct degree-n run (``synth bound --order N`` without ``--curve``): the
 #: same chain of degrees 1 … N, without the SQP SC-5 and SC-2 … SC-4 starts (minutes of
@@ -223,6 +225,60 @@ def order_chain(grid: ModelGrid, fr: FrequencyResponseSet, order: int, *,
     chain = {} if full else dict(DIRECT)
     return order_bound(grid, fr, range(1, int(order) + 1), gamma=gamma, road=road,
                        settings=settings, seed=seed, **chain)
+
+
+#: The second chain of :func:`order_best`: the direct chain's degrees and seed with the
+#: curve's PR approximation (λ = |Y_k|) and its extra notch/random start classes.  Neither
+#: chain dominates the other on the shipped plant, so each degree takes the better.
+BALANCED_CHAIN = {"pr_balance": "admittance", "extra_classes": True}
+#: Seed of the chains of :func:`order_best` (the answer must not depend on a caller's seed).
+BEST_SEED = 0
+
+
+def order_best(grid: ModelGrid, fr: FrequencyResponseSet, order: int, *,
+               settings: ConvexSettings | None = None, gamma: float = GAMMA,
+               road: str = "wheelbase") -> OrderCurve:
+    """The project's one answer for "the best J_f of a PR admittance of degree ≤ n",
+    n = 1 … ``order``: the better verified design of two chains of degrees per degree.
+
+    The chains are :func:`order_chain`'s direct one (:data:`DIRECT`) and the same with
+    :data:`BALANCED_CHAIN`; each degree keeps the lower J_f (the direct chain's on a tie),
+    and its point says which (``chain_variant``) — a sequence that never increases, since
+    both chains never do.  ``synth bound``, the search's order references and paper/ all
+    print these points.  Every point is a verified design (PR, the stability rule on
+    every model, J_f by the criteria module): an upper bound on the optimum.
+    """
+    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) \
+            or not 1 <= order <= 12:
+        raise ParameterError(f"order must be an integer in 1 … 12, got {order!r}")
+    direct = order_chain(grid, fr, int(order), settings=settings, seed=BEST_SEED,
+                         gamma=gamma, road=road)
+    balanced = order_bound(grid, fr, range(1, int(order) + 1), gamma=gamma, road=road,
+                           settings=settings, seed=BEST_SEED, **{**DIRECT, **BALANCED_CHAIN})
+    direct = replace(direct, points=[{**p, "chain_variant": "direct"} for p in direct.points])
+    return best_of_chains(direct, balanced, "balanced")
+
+
+def best_of_chains(first: OrderCurve, second: OrderCurve, name: str) -> OrderCurve:
+    """Per degree the better verified point of two chains (``first``'s on a tie); the
+    second's points are labelled ``chain_variant`` = ``name``."""
+    points = [_better(a, {**b, "chain_variant": name})
+              for a, b in zip(first.points, second.points)]
+    notes = [f"degree {p['order']}: the {p['chain_variant']} chain's design "
+             f"({a.get('chain_variant')} {a['J']:.6g}, {name} {b['J']:.6g})"
+             for p, a, b in zip(points, first.points, second.points)]
+    saturates = next((a["order"] for a, b in zip(points, points[1:])
+                      if a["J"] - b["J"] <= 1e-3 * a["J"]), None)
+    return OrderCurve(points, saturates, first.time_s + second.time_s,
+                      notes + list(first.notes))
+
+
+def _better(a: dict, b: dict) -> dict:
+    """The admissible point of lower J_f (``a`` on a tie)."""
+    def key(p: dict) -> tuple[bool, float]:
+        finite = bool(p.get("stable")) and np.isfinite(p["J"])
+        return (not finite, p["J"] if finite else np.inf)
+    return b if key(b) < key(a) else a
 
 
 def _network_optima(grid, fr, names, sqp, gamma, road, notes, optimize_convex,

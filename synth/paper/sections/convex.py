@@ -17,7 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from synth.design.convex import optimize_convex, order_bound  # noqa: E402
+from synth.design.convex import optimize_convex, order_best  # noqa: E402
 from synth.design.convex.starts import mcmillan_degree  # noqa: E402
 from synth.design.parameterisation import design_target  # noqa: E402
 from synth.errors import SynthError  # noqa: E402
@@ -143,19 +143,19 @@ def run(ctx: PaperContext) -> str:
         numbers["sc5"] = {"error": str(exc)}
         parts.append(f"The convex method found no admissible SC-5 design: {exc}\n")
     try:
-        starts = [ctx.designs[k] for k in [f"{n} convex" for n in FIXED] + ["SC-5 convex"]
-                  if k in ctx.designs]
-        curve = order_bound(ctx.grid, ctx.fr, orders=ctx.settings.orders, sqp=sqp_sc5,
-                            restarts=ctx.settings.convex_restarts, starts=starts,
-                            network_optima=(), seed=ctx.settings.seed,
-                            saturation_tol=SATURATION_TOL)
+        # the project's one answer per degree: what synth bound --order N and the
+        # search's order references print (synth.design.convex.order_best)
+        curve = order_best(ctx.grid, ctx.fr, max(ctx.settings.orders))
         points = [{"order": p["order"], "J": p["J"], "worst": p["worst"],
-                   "numerator": p["numerator"], "denominator": p["denominator"]}
-                  for p in curve.points]
+                   "numerator": p["numerator"], "denominator": p["denominator"],
+                   "chain_variant": p["chain_variant"]}
+                  for p in curve.points if p["order"] in ctx.settings.orders]
         check = recheck_curve(ctx, points)
         gains = [{"order": b["order"], "relative_gain_percent": 100 * (a["J"] - b["J"]) / a["J"]}
                  for a, b in zip(points, points[1:])]
-        numbers["order_curve"] = {"points": points, "saturates_at": curve.saturates_at,
+        saturates = next((a["order"] for a, b in zip(points, points[1:])
+                          if a["J"] - b["J"] <= SATURATION_TOL * a["J"]), None)
+        numbers["order_curve"] = {"points": points, "saturates_at": saturates,
                                   "saturation_tol_percent": 100 * SATURATION_TOL,
                                   "gain_per_degree": gains, "recheck": check,
                                   "notes": curve.notes, "time_s": curve.time_s}
@@ -164,20 +164,34 @@ def run(ctx: PaperContext) -> str:
                                                       np.array(p["denominator"]))
         parts.append(ctx.table(Table(
             "order_n_curve", "Order-n curve: best J_f found over PR admittances of degree ≤ n",
-            ["n", "J_f (upper bound)", "roll (deg)", "speed (m/s)", "frequency (rad/s)"],
+            ["n", "J_f (upper bound)", "roll (deg)", "speed (m/s)", "frequency (rad/s)",
+             "chain"],
             [[p["order"], p["J"], p["worst"]["roll_deg"], p["worst"]["speed"],
-              p["worst"]["omega"]] for p in points],
+              p["worst"]["omega"], p["chain_variant"]] for p in points],
             note=_curve_note(check)),
             "convex"))
         parts.append(ctx.figure(_curve_figure(ctx, points), "order_n_curve",
                                 "Order-n curve: J_f against the McMillan degree n, with the SQP "
                                 "optima of SC-1 … SC-5"))
-        parts.append(_saturation_text(gains, curve.saturates_at))
+        parts.append(_saturation_text(gains, saturates))
+        parts.append(_against_sc5(points, numbers.get("sc5", {})))
     except SynthError as exc:
         numbers["order_curve"] = {"error": str(exc)}
         parts.append(f"The order-n curve could not be computed: {exc}\n")
     ctx.results["convex"] = json_safe(numbers)
     return "\n".join(parts)
+
+
+def _against_sc5(points: list[dict], sc5: dict) -> str:
+    """The degree-2 point (order_best, no SQP start) beside the SC-5 row above (SQP-warm)."""
+    two = next((p for p in points if p["order"] == 2), None)
+    if two is None or sc5.get("J") is None:
+        return ""
+    diff = 100 * (two["J"] - sc5["J"]) / sc5["J"]
+    return (f"The curve's degree-2 point (J_f {fmt(two['J'])}, found without SQP starts: the "
+            f"curve is the project's one answer per degree, as `synth bound --order n` prints "
+            f"it) lies {fmt(diff, 3)} % from the SC-5 row above (J_f {fmt(sc5['J'])}, "
+            "warm-started from SQP).\n")
 
 
 def _saturation_text(gains: list[dict], sat: int | None) -> str:

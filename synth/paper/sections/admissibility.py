@@ -1,0 +1,106 @@
+"""Section "The stability rule": the rule, every design of the report judged by it on the
+whole grid, and how the headline numbers moved when the rule was hardened.
+
+The "before" numbers are those of the report at commit 4697a96, made under the former
+rule (|Im λ| > 1 rad/s modes in the open left half-plane only); they are kept in
+``synth/data/headline_before_rule.json`` with their provenance.
+"""
+
+from __future__ import annotations
+
+import json
+from importlib import resources
+
+import numpy as np
+
+from synth.design.criteria import stability
+from synth.design.stability import DEFAULT_RULE
+from synth.networks import parse
+from synth.paper.context import PaperContext, json_safe
+from synth.paper.tables import Table, fmt
+
+TITLE = "The stability rule, and every design judged by it"
+
+#: Suffix of the study's hand designs (evaluated as published: they may fail the rule);
+#: every other design is one the project proposes (optimised, convex, curve, search).
+HAND_SUFFIX = " hand"
+
+
+def before_numbers() -> dict:
+    """The headline numbers under the former rule (see the module docstring)."""
+    text = resources.files("synth").joinpath("data/headline_before_rule.json").read_text()
+    return json.loads(text)
+
+
+def designs_to_judge(ctx: PaperContext) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Every admittance the report prints: the sections' designs and the search's front."""
+    out = {k: (np.asarray(n, float), np.asarray(d, float)) for k, (n, d) in ctx.designs.items()}
+    for r in ctx.results.get("search", {}).get("results", []):
+        if r.get("params") and r.get("J") is not None:
+            out[f"search: {r['network']}"] = parse(r["network"]).admittance(r["params"])
+    return out
+
+
+def headline_now(ctx: PaperContext) -> dict[str, float | None]:
+    """The same headline numbers from this run's results."""
+    res = ctx.results
+    now: dict[str, float | None] = {}
+    for r in res.get("optimised", {}).get("rows", []):
+        now[f"{r['network']} {r['criterion']} (SQP)"] = r["J"] if r["stable"] else None
+    now["SC-5 Jf (convex)"] = res.get("convex", {}).get("sc5", {}).get("J")
+    for p in res.get("convex", {}).get("order_curve", {}).get("points", []):
+        now[f"order-n curve, n = {p['order']}"] = p["J"]
+    best = (res.get("search", {}).get("results") or [{}])[0]
+    now["search best (≤ 3 elements)"] = best.get("J")
+    c = res.get("robustness", {}).get("ranges", {}).get("SC-1 Jf", {}).get("c", {})
+    now["SC-1 J_f optimum: stable c range, min"] = c.get("min")
+    now["SC-1 J_f optimum: stable c range, max"] = c.get("max")
+    return now
+
+
+def run(ctx: PaperContext) -> str:
+    rule = DEFAULT_RULE
+    parts = [f"Every design is judged by one rule, at every one of the {fmt(len(ctx.grid))} "
+             f"trims: {rule.describe()}. The settings are σ = {fmt(rule.sigma)} 1/s and "
+             f"τ = {fmt(rule.tau)} 1/s; clause (a) is the study's, clause (b) ours (without "
+             "it an optimiser parks an oscillation just under 1 rad/s or stiffens the "
+             "steering at low frequency, turning capsize into a fast divergence no rider "
+             "could hold). SQP, the convex method, the search, the stable ranges and this "
+             "report call the same implementation (`synth.design.stability`).\n"]
+    rows, verdicts = [], {}
+    for name, (num, den) in designs_to_judge(ctx).items():
+        v = stability(ctx.grid, num, den, rule)
+        proposed = not name.endswith(HAND_SUFFIX)
+        verdicts[name] = {**v.to_dict(), "proposed": proposed}
+        rows.append([name, "yes" if v.admissible else "NO", v.clause, v.margin, v.roll_deg,
+                     v.speed, v.omega, "proposed" if proposed else "study's hand design"])
+    failing = [r[0] for r in rows if r[1] == "NO" and r[-1] == "proposed"]
+    parts.append(ctx.table(Table(
+        "stability_rule_verdicts", "Every design of this report against the stability rule",
+        ["design", "admissible", "binding clause", "margin (1/s)", "roll (deg)",
+         "speed (m/s)", "|Im λ| (rad/s)", "kind"], rows,
+        note="The binding clause is the one of the mode with the smallest margin (bound − "
+             "Re λ) over the grid: the worst violation, or the closest approach when the "
+             "design is admissible. "
+             + ("Every design the project proposes is admissible." if not failing else
+                f"NOT admissible among the proposed designs: {', '.join(failing)}.")),
+        "admissibility"))
+    before = before_numbers()
+    now = headline_now(ctx)
+    moved = []
+    for key, old in before["numbers"].items():
+        new = now.get(key)
+        change = None if (old is None or new is None) else 100 * (new - old) / old
+        moved.append([key, old, new, change])
+    parts.append(ctx.table(Table(
+        "stability_rule_moves", "How the headline numbers moved with the hardened rule",
+        ["quantity", f"before (former rule, {before['code']})", "now", "change (%)"], moved,
+        note=f"Before: {before['provenance']} The search's best network was then "
+             f"`{before['search_best_network']}`; now "
+             f"`{(ctx.results.get('search', {}).get('results') or [{}])[0].get('network')}`."),
+        "admissibility"))
+    ctx.results["admissibility"] = json_safe({"rule": rule.to_dict(), "verdicts": verdicts,
+                                              "proposed_not_admissible": failing,
+                                              "moved": {r[0]: {"before": r[1], "now": r[2]}
+                                                        for r in moved}})
+    return "\n".join(parts)
