@@ -118,6 +118,7 @@ def _shipped_plant_rows(repeats, num, den, values, sc3, quick: bool) -> list[dic
     t1, s1 = measure(lambda: jf_from_response(sc3.frequency_response(values, fr.omega), fr),
                      repeats * 4)
     return ([row(f"J_f, one SC-3 vector, {size}", t1, s1, repeats * 4, "≤ 1 ms", t1 <= 1e-3)]
+            + _rule_rows(grid, num, den, size, repeats)
             + _jt_rows(grid, num, den, size, repeats) + _shipped_sqp_rows(grid, fr, size)
             + [plain_sqp_row(grid, fr, size, quick)])
 
@@ -135,19 +136,19 @@ def plain_slsqp(target, grid, fr, z0: np.ndarray, max_iter: int):
     from scipy.optimize import minimize
 
     from synth.design.closed_loop import closed_loop_eigenvalues
-    from synth.design.sqp import STABILITY_MARGIN
+    from synth.design.stability import model_margins, slow_bounds
 
     H = 1j * fr.omega[None, :] * fr.G
+    bounds = slow_bounds(grid)
     W = np.maximum(np.abs(fr.P11), GAMMA)
 
     def jf_per_model(z):
         Y = target.response(z[None, :], fr.omega)[0]
         return np.max(W / np.abs(1.0 + Y[None, :] * H), axis=1)
 
-    def stability_margins(z):
+    def stability_margins(z):          # the stability rule, both clauses, every model
         ev = closed_loop_eigenvalues(grid, *target.admittance(z))
-        re = np.where(np.abs(ev.imag) > 1.0, ev.real, -np.inf)
-        return np.minimum(-re.max(axis=1), 1e3) - STABILITY_MARGIN
+        return np.minimum(model_margins(ev, bounds)[0], 1e3)
 
     lo, hi = target.bounds
     return minimize(lambda v: v[-1], np.append(z0, jf_per_model(z0).max()), method="SLSQP",
@@ -199,6 +200,28 @@ def _shipped_sqp_rows(grid, fr, size) -> list[dict]:
                        starts=len(res.starts), load_1min_before=load,
                        load_1min_after=os.getloadavg()[0]))
     return out
+
+
+def _rule_rows(grid, num, den, size: str, repeats: int) -> list[dict]:
+    """The stability rule's own cost: the verdict on given eigenvalues against the J_t
+    evaluation that includes it (same run), and the once-per-grid nominal reference."""
+    from synth.design import stability as rule
+    from synth.design.closed_loop import closed_loop_eigenvalues
+
+    ev = closed_loop_eigenvalues(grid, num, den)
+    bounds = rule.slow_bounds(grid)
+    t_v, s_v = measure(lambda: rule.judge(ev, grid, bounds), repeats * 4)
+    t_jt, _ = measure(lambda: jt(grid, num, den), repeats)
+
+    def reference():
+        rule._REFERENCE_CACHE.clear()
+        return rule.nominal_reference(grid)
+    t_r, s_r = measure(reference, repeats, warmup=0)
+    return [row(f"stability rule verdict (both clauses) on given eigenvalues vs J_t with it, "
+                f"SC-3, {size}", t_v, s_v, repeats * 4, "≤ 10 % of J_t",
+                t_v <= 0.1 * t_jt, t_jt),
+            row(f"stability rule: nominal-damper reference ρ_nom (once per grid, cached), {size}",
+                t_r, s_r, repeats, "informational (paid once per plant)", True, t_jt)]
 
 
 def _jt_previous(grid, num, den):

@@ -21,8 +21,11 @@ examples:
 
 Output (JSON): {"J": .., "stable": bool, "worst": {"roll_deg": deg, "speed": m/s,
 "omega": rad/s}} -- omega is the design frequency of the worst point for Jf, the damped
-natural frequency of the least-damped mode for Jt, the offending mode's frequency for
-stability (J is then the largest real part of a mode with |Im| > 1 rad/s).  Units: k N·m/rad,
+natural frequency of the least-damped mode for Jt, the binding mode's |Im| for stability.
+"stable" is the stability rule: (a) Re <= -0.001 1/s for every mode with |Im| > 1 rad/s,
+(b) slow modes (|Im| <= 1 rad/s) no more unstable than with the nominal damper 6.944 fitted,
+plus 0.05 1/s, at every trim.  For --criterion stability J is the rule's smallest margin
+(bound - Re, 1/s; >= 0 admissible) and "clause" names the binding clause.  Units: k N·m/rad,
 c N·m·s/rad, b kg·m²; SC-5 natural k N·m·s/rad, omega rad/s.
 """
 

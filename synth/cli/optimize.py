@@ -21,8 +21,9 @@ NETWORK is SC-1..SC-5 or a network string (s = series, p = parallel; k spring N�
 c damper N·m·s/rad, b inerter kg·m²).  SQP starts from the hand design (the study's where
 the spec gives one) and --random spread random starts (seeded); every start's outcome is
 reported.  Passivity: positive element values (SC-1..4), the PR biquadratic condition
-(SC-5).  The stability constraint (every mode with |Im| > 1 rad/s in the open left
-half-plane at every trim) is enforced.  --method convex dispatches to the convex design
+(SC-5).  The stability rule is enforced at every trim: (a) Re <= -0.001 1/s for every
+mode with |Im| > 1 rad/s, (b) slow modes no more unstable than with the nominal damper,
+plus 0.05 1/s.  --method convex dispatches to the convex design
 (J_f only; SC-2..SC-5 or --order N): it warm-starts from the SQP result (--sqp-start) and
 reports both J values and times under "comparison", so it is never worse than that SQP.
 J_t stays with SQP: it is a max over closed-loop eigenvalue angles with no convex

@@ -21,9 +21,10 @@ examples:
       --plant-parameters twist_stiffness,twist_damping,steer_axis_angle
   synth robustness SC-2 --params k=526,c=8.9,b=0.28 --no-ranges --figures figs --plant synthetic
 
-Stable ranges: each parameter alone is moved from its value until the first trim of the
-grid loses stability (a mode with |Im| > 1 rad/s reaches the right half-plane); each end
-reports that trim (roll deg, speed m/s) and the crossing mode's frequency (rad/s); "min":
+Stable ranges: each parameter alone is moved from its value until the stability rule
+first fails at a trim of the grid ((a) a mode with |Im| > 1 rad/s above Re = -0.001 1/s,
+or (b) a slow mode beyond the nominal damper's, plus 0.05 1/s); each end reports that trim
+(roll deg, speed m/s), the crossing mode's frequency (rad/s) and the clause; "min":
 null means stable down to the search limit (value/1e4).  --sensitivity: change of the
 wobble (or --mode weave) damping ratio for a 0.01 % rise of each parameter at --trim.
 --margins: gain margin, phase margin and closest approach of L = jωYG to -1 per trim.

@@ -75,8 +75,10 @@ class CriterionResult:
                                "worst": dict(self.worst), "criterion": self.criterion}
         if self.detail.get("ties"):
             out["worst_ties"] = list(self.detail["ties"])
-        if self.stability is not None and not self.stability.stable:
-            out["unstable_mode"] = self.stability.to_dict()
+        if self.stability is not None:
+            out["stability"] = self.stability.to_dict()      # the rule: clause, margin, where
+            if not self.stability.stable:
+                out["unstable_mode"] = out["stability"]
         return out
 
 

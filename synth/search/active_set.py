@@ -81,8 +81,9 @@ from synth.design.criteria import (
 from synth.design.parameterisation import (
     MATCH_FREQUENCY, Parameterisation, design_target, hand_start,
 )
-# _Problem/_slsqp: the design package's J_f epigraph (reused, not rewritten)
-from synth.design.sqp import Z_BOUNDS, _Problem, _slsqp, optimize_network
+# the optimisation core shared with synth.design.sqp (the J_f epigraph problem, SLSQP)
+from synth.design.epigraph import Z_BOUNDS, EpigraphProblem, solve_slsqp
+from synth.design.sqp import optimize_network
 from synth.design.stability import DEFAULT_RULE, StabilityRule, model_margins, slow_bounds
 from synth.errors import SynthError
 from synth.lti import FrequencyResponseSet, ModelGrid
@@ -278,11 +279,11 @@ def _jf_relaxed(fam: _Family, z0: np.ndarray) -> np.ndarray:
     """J_f-only SLSQP on the active trims from ``z0`` (no eigenvalues): the epigraph
     problem of :mod:`synth.design.sqp` with its stability constraints left out."""
     sub_grid, sub_fr = fam.sub_plant()
-    problem = _Problem(fam.target, sub_grid, sub_fr, "Jf", GAMMA, "wheelbase", fam.rule)
+    problem = EpigraphProblem(fam.target, sub_grid, sub_fr, "Jf", GAMMA, "wheelbase", fam.rule)
     problem.enforce_stability = False
     problem.t0 = max(float(problem.jf_models(z0, False)[0].max()), 1e-9)
     try:
-        sol = _slsqp(problem, np.append(z0, 1.0), fam.max_iter)
+        sol = solve_slsqp(problem, np.append(z0, 1.0), fam.max_iter)
     except (SynthError, np.linalg.LinAlgError, ValueError):
         return z0
     z = np.clip(sol.x[:-1], *getattr(fam.target, "bounds", Z_BOUNDS))

@@ -122,12 +122,12 @@ def optimize_order(subject: str, grid: ModelGrid, fr: FrequencyResponseSet, *, c
     wall-clock limit is lifted (the result must not depend on the load); the task's seed,
     starts and iterations are not used (the answer must not depend on them).
     """
-    from synth.design.convex import ConvexSettings, order_best
+    from synth.design.convex import order_best
 
     order = order_of(subject)
     if criterion != "Jf":
         raise SynthError("the order-n curve is computed for J_f only (convex method)")
-    curve = order_best(grid, fr, order, settings=ConvexSettings(time_limit=math.inf))
+    curve = order_best(grid, fr, order)
     points = [_order_point(p) | {"chain_variant": p["chain_variant"]} for p in curve.points]
     top = points[-1]
     timing = {"time_s": curve.time_s,

@@ -5,7 +5,8 @@ import pytest
 
 from synth.design.criteria import evaluate_network, jf_from_response, jt
 from synth.design.parameterisation import BiquadraticParameterisation, design_target
-from synth.design.sqp import _Problem, optimize_network
+from synth.design.epigraph import EpigraphProblem
+from synth.design.sqp import optimize_network
 from synth.errors import InfeasibleError, ParameterError
 from synth.networks import parse
 
@@ -63,7 +64,7 @@ def test_deterministic_for_fixed_seed(grid, fr):
 
 def test_eigenvalue_gradients_match_finite_differences(grid, fr):
     target = design_target("SC-4")
-    problem = _Problem(target, grid, fr, "Jt", 16.0, "wheelbase")
+    problem = EpigraphProblem(target, grid, fr, "Jt", 16.0, "wheelbase")
     z = target.z_from({"c1": 10.0, "c2": 3.3, "k": 416.0, "b": 0.667})
     analytic = problem.jt_jac(z, 30.0)[:, :-1]
     base = problem.jt_margins(z, 30.0)
@@ -84,7 +85,7 @@ def test_mode_vectors_are_eigenvectors(padded_grid):
     """Inverse-iteration eigenvectors of the picked modes against the residual and the
     full eigendecomposition's eigenvalue derivative route (independent of the shift)."""
     from synth.design.closed_loop import closed_loop_hessenberg, hessenberg_eigenvalues
-    from synth.design.sqp import mode_vectors
+    from synth.design.epigraph import mode_vectors
     num, den = parse("s(c1,p(c2,k,b))").admittance({"c1": 10.0, "c2": 3.3, "k": 416.0,
                                                      "b": 0.667})
     M = closed_loop_hessenberg(padded_grid, num, den)

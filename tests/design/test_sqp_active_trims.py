@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+import synth.design.epigraph as epigraph
 import synth.design.sqp as sqp
 from synth.design.closed_loop import closed_loop_hessenberg, hessenberg_eigenvalues
 from synth.design.criteria import evaluate_network
@@ -30,7 +31,7 @@ def test_active_trims_reach_the_full_problems_optimum(grid, fr, net, monkeypatch
     assert fast.stable and full.stable
     assert fast.J == pytest.approx(full.J, rel=1e-5)
     target = design_target(net)
-    res = sqp._evaluate(target, target.z_from(fast.params), grid, fr, "Jf", sqp.GAMMA,
+    res = epigraph.evaluate_point(target, target.z_from(fast.params), grid, fr, "Jf", sqp.GAMMA,
                         "wheelbase")
     assert res.stable and res.J == pytest.approx(fast.J, rel=1e-12)
     assert "active trims" in fast.starts[0].message
@@ -40,7 +41,7 @@ def test_violated_trims_are_added(grid, fr):
     """Starting from a J_f set that misses the worst trim, the loop must add it: the
     result's J is the maximum over every trim (checked independently)."""
     target = design_target("SC-3")
-    problem = sqp._Problem(target, grid, fr, "Jf", sqp.GAMMA, "wheelbase")
+    problem = epigraph.EpigraphProblem(target, grid, fr, "Jf", sqp.GAMMA, "wheelbase")
     z0 = target.z_from({"b": 0.3, "k": 900.0, "c": 12.0})
     problem.t0 = float(problem.jf_all(z0).max())
     problem.enforce_stability = False
@@ -53,9 +54,9 @@ def test_violated_trims_are_added(grid, fr):
 
 def test_restart_polish_never_worse(grid, fr):
     target = design_target("SC-2")
-    problem = sqp._Problem(target, grid, fr, "Jf", sqp.GAMMA, "wheelbase")
+    problem = epigraph.EpigraphProblem(target, grid, fr, "Jf", sqp.GAMMA, "wheelbase")
     z = target.z_from({"k": 300.0, "c": 8.0, "b": 0.2})
-    final, ok = sqp._verified(problem, z)
+    final, ok = epigraph.verify(problem, z)
     assert ok
     z2, final2, _, _ = sqp._polish(problem, z, final, 50)
     assert final2.stable and final2.J <= final.J

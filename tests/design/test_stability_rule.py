@@ -19,7 +19,7 @@ from synth.design.convex.iterative import _admissible, _scale, problem_for
 from synth.design.criteria import evaluate_admittance, stability
 from synth.design.parameterisation import design_target
 from synth.design.plant_source import load_plant
-from synth.design.sqp import OPTIMISER_SLACK, _Problem
+from synth.design.epigraph import OPTIMISER_SLACK, EpigraphProblem
 from synth.design.stability import (
     DEFAULT_RULE, StabilityRule, judge, mode_margins, nominal_reference, slow_bounds,
 )
@@ -182,7 +182,7 @@ def test_sqp_convex_and_criteria_agree_on_admissibility(shipped):
         den = np.concatenate([np.zeros(3 - len(den)), den])
         criteria = evaluate_admittance(num, den, None, sub, None, "stability").stable
         z = target.z_from_coefficients(num, den)
-        sqp_problem = _Problem(target, sub, None, "Jt", 16.0, "wheelbase")
+        sqp_problem = EpigraphProblem(target, sub, None, "Jt", 16.0, "wheelbase")
         sqp = bool(np.all(sqp_problem.stability_margins(z) + OPTIMISER_SLACK >= 0))
         lead = max(np.abs(num).max(), np.abs(den).max())
         n, d = _scale(num / lead, prob.omega_s), _scale(den / lead, prob.omega_s)

@@ -54,6 +54,7 @@ convex machinery is used for J_f only and J_t stays with :mod:`synth.design.sqp`
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field, replace
 from typing import Any, Iterable, Sequence
@@ -246,11 +247,15 @@ def order_best(grid: ModelGrid, fr: FrequencyResponseSet, order: int, *,
     and its point says which (``chain_variant``) — a sequence that never increases, since
     both chains never do.  ``synth bound``, the search's order references and paper/ all
     print these points.  Every point is a verified design (PR, the stability rule on
-    every model, J_f by the criteria module): an upper bound on the optimum.
+    every model, J_f by the criteria module): an upper bound on the optimum.  ``settings``
+    default: :class:`ConvexSettings` without its wall-clock limit (runs stop on their step
+    count and tolerance only, so the answer does not depend on the load).
     """
     if isinstance(order, bool) or not isinstance(order, (int, np.integer)) \
             or not 1 <= order <= 12:
         raise ParameterError(f"order must be an integer in 1 … 12, got {order!r}")
+    # no wall-clock limit by default: the answer must not depend on the machine's load
+    settings = settings or ConvexSettings(time_limit=math.inf)
     direct = order_chain(grid, fr, int(order), settings=settings, seed=BEST_SEED,
                          gamma=gamma, road=road)
     balanced = order_bound(grid, fr, range(1, int(order) + 1), gamma=gamma, road=road,

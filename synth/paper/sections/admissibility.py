@@ -101,6 +101,7 @@ def run(ctx: PaperContext) -> str:
         "admissibility"))
     ctx.results["admissibility"] = json_safe({"rule": rule.to_dict(), "verdicts": verdicts,
                                               "proposed_not_admissible": failing,
-                                              "moved": {r[0]: {"before": r[1], "now": r[2]}
+                                              "moved": {r[0]: {"before": r[1], "now": r[2],
+                                                               "change_percent": r[3]}
                                                         for r in moved}})
     return "\n".join(parts)

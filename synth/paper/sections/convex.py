@@ -174,7 +174,7 @@ def run(ctx: PaperContext) -> str:
                                 "Order-n curve: J_f against the McMillan degree n, with the SQP "
                                 "optima of SC-1 … SC-5"))
         parts.append(_saturation_text(gains, saturates))
-        parts.append(_against_sc5(points, numbers.get("sc5", {})))
+        parts.append(_against_sc5(points, numbers.get("sc5", {}), numbers["order_curve"]))
     except SynthError as exc:
         numbers["order_curve"] = {"error": str(exc)}
         parts.append(f"The order-n curve could not be computed: {exc}\n")
@@ -182,12 +182,14 @@ def run(ctx: PaperContext) -> str:
     return "\n".join(parts)
 
 
-def _against_sc5(points: list[dict], sc5: dict) -> str:
-    """The degree-2 point (order_best, no SQP start) beside the SC-5 row above (SQP-warm)."""
+def _against_sc5(points: list[dict], sc5: dict, numbers: dict) -> str:
+    """The degree-2 point (order_best, no SQP start) beside the SC-5 row above (SQP-warm);
+    the relative difference is stored in ``numbers``."""
     two = next((p for p in points if p["order"] == 2), None)
     if two is None or sc5.get("J") is None:
         return ""
     diff = 100 * (two["J"] - sc5["J"]) / sc5["J"]
+    numbers["degree_2_vs_sc5_percent"] = diff
     return (f"The curve's degree-2 point (J_f {fmt(two['J'])}, found without SQP starts: the "
             f"curve is the project's one answer per degree, as `synth bound --order n` prints "
             f"it) lies {fmt(diff, 3)} % from the SC-5 row above (J_f {fmt(sc5['J'])}, "
