@@ -20,6 +20,7 @@ import numpy as np
 from benchmarks.timing import cpu_median, measure, row
 from synth.design.closed_loop import EIG_THREADS, closed_loop_matrices
 from synth.design.criteria import GAMMA, jf_from_response, jt, jt_from_eigenvalues
+from synth.design.problem import DesignProblem
 from synth.design.sqp import optimize_network
 from synth.lti import PAPER_ROLLS_DEG, PAPER_SPEEDS, FrequencyResponseSet
 from synth.networks import HAND_DESIGNS, resolve_network
@@ -58,13 +59,14 @@ def run(quick: bool) -> list[dict]:
     repeats = 5 if quick else 15
     grid = synthetic_grid(PAPER_ROLLS_DEG, PAPER_SPEEDS, extra_modes=EXTRA_MODES)
     fr = FrequencyResponseSet.from_grid(grid)
+    problem = DesignProblem(grid, fr)       # what every optimiser holds: loop, bounds, tables
     sc3 = resolve_network("SC-3")
     values = HAND_DESIGNS["SC-3"]
     num, den = sc3.admittance(values)
     size = f"{len(grid)} models × {grid.state_count} states"
 
     def jf_one():
-        return jf_from_response(sc3.frequency_response(values, fr.omega), fr).J
+        return jf_from_response(sc3.frequency_response(values, fr.omega), problem).J
 
     t1, s1 = measure(jf_one, repeats * 4)
     base_reps = 1 if quick else 3
@@ -79,18 +81,19 @@ def run(quick: bool) -> list[dict]:
     vecs = np.exp(rng.uniform(-1, 1, (100, 3))) * np.array([values[n] for n in sc3.element_names])
 
     def jf_batch():
-        return jf_from_response(sc3.frequency_response(vecs, fr.omega), fr).J
+        return jf_from_response(sc3.frequency_response(vecs, fr.omega), problem).J
 
     t2, s2 = measure(jf_batch, repeats)
     rows.append(row(f"J_f, 100 SC-3 vectors batched, {size}", t2, s2, repeats, "≤ 20 ms",
                     t2 <= 0.02))
 
     pc, _ = measure(lambda: _jt_python_control(grid, num, den), base_reps, warmup=0)
-    assert np.isclose(jt(grid, num, den).J, _jt_python_control(grid, num, den), rtol=1e-6)
-    rows += _jt_rows(grid, num, den, size, repeats, python_control_s=pc)
+    assert np.isclose(jt(problem, num, den).J, _jt_python_control(grid, num, den), rtol=1e-6)
+    rows += _jt_rows(problem, num, den, size, repeats, python_control_s=pc)
 
     small = synthetic_grid(PAPER_ROLLS_DEG, PAPER_SPEEDS)
-    t3b, s3b = measure(lambda: jt(small, num, den), repeats)
+    small_problem = DesignProblem(small)
+    t3b, s3b = measure(lambda: jt(small_problem, num, den), repeats)
     rows.append(row(f"J_t, SC-3, {len(small)} models × {small.state_count} states (unpadded)",
                     t3b, s3b, repeats, "≤ 30 ms", t3b <= 0.03))
 
@@ -98,7 +101,7 @@ def run(quick: bool) -> list[dict]:
 
     for net, crit in (("SC-2", "Jf"), ("SC-4", "Jf"), ("SC-3", "Jt")):
         start = time.perf_counter()
-        res = optimize_network(net, grid, fr, crit, n_random=0)
+        res = optimize_network(net, problem, fr, crit, n_random=0)
         elapsed = time.perf_counter() - start
         rows.append(row(f"SQP {net} on {crit}, hand start, {size}", elapsed, 0.0, 1,
                         "≤ 30 s", elapsed <= 30.0, J=res.J,
@@ -115,11 +118,12 @@ def _shipped_plant_rows(repeats, num, den, values, sc3, quick: bool) -> list[dic
     except PlantNotAvailableError:
         return []
     size = f"shipped plant, {len(grid)} models × {grid.state_count} states"
-    t1, s1 = measure(lambda: jf_from_response(sc3.frequency_response(values, fr.omega), fr),
+    problem = DesignProblem(grid, fr)
+    t1, s1 = measure(lambda: jf_from_response(sc3.frequency_response(values, fr.omega), problem),
                      repeats * 4)
     return ([row(f"J_f, one SC-3 vector, {size}", t1, s1, repeats * 4, "≤ 1 ms", t1 <= 1e-3)]
             + _rule_rows(grid, num, den, size, repeats)
-            + _jt_rows(grid, num, den, size, repeats) + _shipped_sqp_rows(grid, fr, size)
+            + _jt_rows(problem, num, den, size, repeats) + _shipped_sqp_rows(problem, fr, size)
             + [plain_sqp_row(grid, fr, size, quick)])
 
 
@@ -135,11 +139,12 @@ def plain_slsqp(target, grid, fr, z0: np.ndarray, max_iter: int):
     SLSQP's own finite-difference gradients.  Returns scipy's result (x = (z, t))."""
     from scipy.optimize import minimize
 
-    from synth.design.closed_loop import closed_loop_eigenvalues
+    from synth.design.closed_loop import SteeringLoop, closed_loop_eigenvalues
     from synth.design.stability import model_margins, slow_bounds
 
     H = 1j * fr.omega[None, :] * fr.G
-    bounds = slow_bounds(grid)
+    loop = SteeringLoop(grid)           # the plant's loop quantities once, as ours
+    bounds = slow_bounds(loop)
     W = np.maximum(np.abs(fr.P11), GAMMA)
 
     def jf_per_model(z):
@@ -147,7 +152,7 @@ def plain_slsqp(target, grid, fr, z0: np.ndarray, max_iter: int):
         return np.max(W / np.abs(1.0 + Y[None, :] * H), axis=1)
 
     def stability_margins(z):          # the stability rule, both clauses, every model
-        ev = closed_loop_eigenvalues(grid, *target.admittance(z))
+        ev = closed_loop_eigenvalues(loop, *target.admittance(z))
         return np.minimum(model_margins(ev, bounds)[0], 1e3)
 
     lo, hi = target.bounds
@@ -208,15 +213,12 @@ def _rule_rows(grid, num, den, size: str, repeats: int) -> list[dict]:
     from synth.design import stability as rule
     from synth.design.closed_loop import closed_loop_eigenvalues
 
-    ev = closed_loop_eigenvalues(grid, num, den)
-    bounds = rule.slow_bounds(grid)
+    problem = DesignProblem(grid)
+    ev = closed_loop_eigenvalues(problem, num, den)
+    bounds = problem.slow_bound
     t_v, s_v = measure(lambda: rule.judge(ev, grid, bounds), repeats * 4)
-    t_jt, _ = measure(lambda: jt(grid, num, den), repeats)
-
-    def reference():
-        rule._REFERENCE_CACHE.clear()
-        return rule.nominal_reference(grid)
-    t_r, s_r = measure(reference, repeats, warmup=0)
+    t_jt, _ = measure(lambda: jt(problem, num, den), repeats)
+    t_r, s_r = measure(lambda: rule.nominal_reference(problem.loop), repeats)
     return [row(f"stability rule verdict (both clauses) on given eigenvalues vs J_t with it, "
                 f"SC-3, {size}", t_v, s_v, repeats * 4, "≤ 10 % of J_t",
                 t_v <= 0.1 * t_jt, t_jt),
@@ -226,7 +228,8 @@ def _rule_rows(grid, num, den, size: str, repeats: int) -> list[dict]:
 
 def _jt_previous(grid, num, den):
     """The previous J_t implementation (the in-run baseline): numpy eigvals (balancing,
-    Hessenberg reduction and QR per model per call) of the physical closed-loop matrices."""
+    Hessenberg reduction and QR per model per call) of the physical closed-loop matrices
+    (``grid``: the design problem, so both sides share the rule's bounds)."""
     return jt_from_eigenvalues(np.linalg.eigvals(closed_loop_matrices(grid, num, den)), grid)
 
 

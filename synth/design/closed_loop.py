@@ -13,8 +13,8 @@ D = 0), and the inerter part needs the steer acceleration
     T (1 + b∞ CAB) = −(b∞ CA² + D_y CA) x − C_y x_c,
 
 giving the closed-loop state matrix on ``[x; x_c]`` (size n_states + n_comp).  Plant
-quantities (CA, CA², CAB, B₀) are computed once per grid and cached, since only the
-compensator changes between evaluations.
+quantities (CA, CA², CAB, B₀ and the Hessenberg coordinates) are computed once per
+:class:`SteeringLoop` object, since only the compensator changes between evaluations.
 
 Units: Y in N·m·s/rad (torque per relative angular velocity), s in rad/s.
 """
@@ -24,7 +24,6 @@ from __future__ import annotations
 import ctypes
 import math
 import os
-import weakref
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
@@ -51,23 +50,65 @@ class LoopData:
     cab: np.ndarray
 
 
-_LOOP_CACHE: dict[int, tuple[weakref.ref, LoopData]] = {}
+class SteeringLoop:
+    """The plant quantities of a grid's steering loop, computed once per object.
+
+    :class:`LoopData` (``data``) and the Hessenberg coordinates (``hessenberg``) are built
+    on first use and kept for the life of the object: hold one (a
+    :class:`synth.design.problem.DesignProblem` does) wherever closed loops of the same
+    grid are formed repeatedly.  ``subset`` slices what is already built.
+    """
+
+    def __init__(self, grid: ModelGrid):
+        self.grid = grid
+        self._data: LoopData | None = None
+        self._hessenberg: "HessenbergLoop | None" = None
+
+    @property
+    def data(self) -> LoopData:
+        if self._data is None:
+            self._data = _build_loop_data(self.grid)
+        return self._data
+
+    @property
+    def hessenberg(self) -> "HessenbergLoop":
+        if self._hessenberg is None:
+            self._hessenberg = _build_hessenberg_loop(self.data)
+        return self._hessenberg
+
+    def subset(self, index) -> "SteeringLoop":
+        """The loop of the models at ``index`` (what is already built is sliced)."""
+        idx = np.asarray(index, dtype=np.intp)
+        out = SteeringLoop(self.grid.subset(idx))
+        if self._data is not None:
+            d = self._data
+            out._data = LoopData(A=d.A[idx], b=d.b[idx], ca=d.ca[idx], ca2=d.ca2[idx],
+                                 cab=d.cab[idx])
+        if self._hessenberg is not None:
+            h = self._hessenberg
+            out._hessenberg = HessenbergLoop(H=h.H[idx], beta=h.beta[idx], caq=h.caq[idx],
+                                             ca2q=h.ca2q[idx], cab=h.cab[idx])
+        return out
 
 
-def _cached_per_grid(cache: dict, grid: ModelGrid, build):
-    """``build(grid)`` once per live grid object (dropped when the grid is collected)."""
-    key = id(grid)
-    hit = cache.get(key)
-    if hit is not None and hit[0]() is grid:
-        return hit[1]
-    data = build(grid)
-    cache[key] = (weakref.ref(grid, lambda _r, k=key: cache.pop(k, None)), data)
-    return data
+def steering_loop(plant) -> SteeringLoop:
+    """The :class:`SteeringLoop` of ``plant``: a ModelGrid (built anew, not cached), a
+    SteeringLoop, or anything with a ``loop`` attribute (a DesignProblem)."""
+    if isinstance(plant, SteeringLoop):
+        return plant
+    loop = getattr(plant, "loop", None)
+    if isinstance(loop, SteeringLoop):
+        return loop
+    if isinstance(plant, ModelGrid):
+        return SteeringLoop(plant)
+    raise ParameterError(f"expected a model grid, a steering loop or a design problem, got "
+                         f"{type(plant).__name__}")
 
 
-def loop_data(grid: ModelGrid) -> LoopData:
-    """Cached :class:`LoopData` of ``grid``; checks the steer is a configuration coordinate."""
-    return _cached_per_grid(_LOOP_CACHE, grid, _build_loop_data)
+def loop_data(plant) -> LoopData:
+    """:class:`LoopData` of ``plant`` (see :func:`steering_loop`); checks the steer is a
+    configuration coordinate."""
+    return steering_loop(plant).data
 
 
 def _build_loop_data(grid: ModelGrid) -> LoopData:
@@ -129,9 +170,11 @@ def realise_admittance(num: np.ndarray, den: np.ndarray) -> CompensatorRealisati
     return CompensatorRealisation(b_inf, A, B, strictly.copy(), d_y)
 
 
-def closed_loop_matrices(grid: ModelGrid, num: np.ndarray, den: np.ndarray) -> np.ndarray:
-    """Closed-loop state matrices on [x; x_c], shape (n_models, n + n_c, n + n_c)."""
-    data = loop_data(grid)
+def closed_loop_matrices(plant, num: np.ndarray, den: np.ndarray) -> np.ndarray:
+    """Closed-loop state matrices on [x; x_c], shape (n_models, n + n_c, n + n_c).
+
+    ``plant``: a ModelGrid, SteeringLoop or DesignProblem (see :func:`steering_loop`)."""
+    data = loop_data(plant)
     comp = realise_admittance(num, den)
     m, n = data.b.shape
     nc = comp.order
@@ -165,16 +208,20 @@ def is_stiff(num: np.ndarray, den: np.ndarray) -> bool:
     return bool(np.max(np.abs(np.roots(den))) > STIFF_POLE)
 
 
-def closed_loop_eigenvalues(grid: ModelGrid, num: np.ndarray, den: np.ndarray) -> np.ndarray:
+def closed_loop_eigenvalues(plant, num: np.ndarray, den: np.ndarray) -> np.ndarray:
     """Closed-loop eigenvalues (rad/s), shape (n_models, n_comp + n_states), batched.
+
+    ``plant``: a ModelGrid, SteeringLoop or DesignProblem (see :func:`steering_loop`; hold
+    a SteeringLoop or DesignProblem for repeated calls: a bare grid's loop is rebuilt).
 
     Computed from the Hessenberg form (:func:`closed_loop_hessenberg`, dhseqr), or, for a
     compensator with a pole faster than :data:`STIFF_POLE`, by the balanced general
     eigensolver; the order of the eigenvalues within a model is LAPACK's, not that of
     the physical states."""
+    loop = steering_loop(plant)
     if is_stiff(num, den):
-        return np.linalg.eigvals(closed_loop_matrices(grid, num, den))
-    return hessenberg_eigenvalues(closed_loop_hessenberg(grid, num, den))
+        return np.linalg.eigvals(closed_loop_matrices(loop, num, den))
+    return hessenberg_eigenvalues(closed_loop_hessenberg(loop, num, den))
 
 
 # ------------------------------------------------------------------------------ Hessenberg path
@@ -205,19 +252,15 @@ class HessenbergLoop:
     cab: np.ndarray
 
 
-_HESS_CACHE: dict[int, tuple[weakref.ref, HessenbergLoop]] = {}
+def hessenberg_loop(plant) -> HessenbergLoop:
+    """:class:`HessenbergLoop` of ``plant`` (see :func:`steering_loop`): per model a
+    diagonal balancing of A, a Householder reflector mapping b to β e₁, then a Hessenberg
+    reduction whose reflectors all fix e₁ (so Q = S·P·Q₂ is not orthogonal but S is
+    diagonal; the loop algebra only needs Q⁻¹b = β e₁ and the output rows CA·Q, CA²·Q)."""
+    return steering_loop(plant).hessenberg
 
 
-def hessenberg_loop(grid: ModelGrid) -> HessenbergLoop:
-    """Cached :class:`HessenbergLoop` of ``grid``: per model a diagonal balancing of A, a
-    Householder reflector mapping b to β e₁, then a Hessenberg reduction whose reflectors
-    all fix e₁ (so Q = S·P·Q₂ is not orthogonal but S is diagonal; the loop algebra only
-    needs Q⁻¹b = β e₁ and the output rows CA·Q, CA²·Q)."""
-    return _cached_per_grid(_HESS_CACHE, grid, _build_hessenberg_loop)
-
-
-def _build_hessenberg_loop(grid: ModelGrid) -> HessenbergLoop:
-    data = loop_data(grid)
+def _build_hessenberg_loop(data: LoopData) -> HessenbergLoop:
     m, n = data.b.shape
     H = np.empty((m, n, n))
     beta = np.empty(m)
@@ -265,7 +308,7 @@ def observer_form(comp: CompensatorRealisation) -> CompensatorRealisation:
     return CompensatorRealisation(comp.b_inf, A, comp.C[::-1].copy(), C, comp.D)
 
 
-def closed_loop_hessenberg(grid: ModelGrid, num: np.ndarray, den: np.ndarray,
+def closed_loop_hessenberg(plant, num: np.ndarray, den: np.ndarray,
                            models: np.ndarray | None = None) -> np.ndarray:
     """Closed-loop matrices on [x_c; Q⁻¹x], upper Hessenberg, shape (n_models, n_c + n, n_c + n).
 
@@ -273,7 +316,7 @@ def closed_loop_hessenberg(grid: ModelGrid, num: np.ndarray, den: np.ndarray,
     there is [T x_c; Q⁻¹x] here, T the compensator's change of realisation), built in
     O(n²) per model from cached data.  ``models``: indices of the models to build (default
     all), e.g. the active trims of a constraint-generation loop; rows follow that order."""
-    loop = hessenberg_loop(grid)
+    loop = hessenberg_loop(plant)
     H, beta, caq, ca2q, cab = loop.H, loop.beta, loop.caq, loop.ca2q, loop.cab
     if models is not None:
         idx = np.asarray(models, dtype=np.intp)

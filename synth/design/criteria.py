@@ -28,16 +28,24 @@ Example::
 from __future__ import annotations
 
 import math
-import weakref
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
 import numpy as np
 
 from synth.design.closed_loop import closed_loop_eigenvalues
+from synth.design.problem import (
+    GAMMA, ROADS, DesignProblem, JfTables, as_problem, check_compatible, jf_tables,
+)
 from synth.design.stability import DEFAULT_RULE, StabilityRule, StabilityVerdict, judge
 from synth.errors import ParameterError
-from synth.lti import FrequencyResponseSet, ModelGrid, design_frequencies
+from synth.lti import FrequencyResponseSet, design_frequencies
+
+__all__ = ["CRITERIA", "GAMMA", "ROADS", "JT_THRESHOLD", "OSCILLATORY_THRESHOLD", "CriterionResult",
+           "JfResult", "StabilityResult", "check_compatible", "evaluate_admittance",
+           "evaluate_network", "jf_from_response", "jt", "jt_from_eigenvalues",
+           "normalise_criterion", "stability", "stability_from_eigenvalues", "tan_phi",
+           "tables_for"]
 
 #: Criteria understood by :func:`evaluate_admittance` / :func:`evaluate_network`.
 CRITERIA = ("Jt", "Jf", "stability")
@@ -45,9 +53,6 @@ CRITERIA = ("Jt", "Jf", "stability")
 OSCILLATORY_THRESHOLD = DEFAULT_RULE.cutoff
 #: Modes with Im λ above this (rad/s) enter J_t.
 JT_THRESHOLD = 4.0
-#: The study's Nyquist-distance weight γ of J_f.
-GAMMA = 16.0
-ROADS = ("wheelbase", "front")
 
 
 # ------------------------------------------------------------------------------ results
@@ -101,43 +106,16 @@ def _finite_or_none(x: float) -> float | None:
 
 
 # ------------------------------------------------------------------------------ J_f
-@dataclass(frozen=True)
-class _JfTables:
-    """Per (model, frequency) tables of the fast J_f kernel for one (γ, road)."""
-
-    H: np.ndarray         # jω G (complex)
-    W: np.ndarray         # max(|P11|, γ)
-    U: np.ndarray         # 1/W²
-    Mr: np.ndarray        # 2 Re H / W²
-    Mi: np.ndarray        # −2 Im H / W²
-    M2: np.ndarray        # |H|² / W²
-    road_wins: np.ndarray  # |P11| ≥ γ
-
-
-_JF_CACHE: dict[tuple, tuple[weakref.ref, _JfTables]] = {}
-
-
-def _jf_tables(fr: FrequencyResponseSet, gamma: float, road: str) -> _JfTables:
-    if road not in ROADS:
-        raise ParameterError(f"road must be one of {ROADS}, got {road!r}")
-    if not (math.isfinite(gamma) and gamma > 0):
-        raise ParameterError(f"gamma must be positive and finite, got {gamma}")
-    key = (id(fr), float(gamma), road)
-    hit = _JF_CACHE.get(key)
-    if hit is not None and hit[0]() is fr:
-        return hit[1]
-    P = fr.P11 if road == "wheelbase" else fr.P11_front
-    if not (np.all(np.isfinite(fr.G)) and np.all(np.isfinite(P))):
-        raise ParameterError("the frequency-response cache holds non-finite values of G or P11: "
-                             "J_f is not supported by this plant cache")
-    H = 1j * fr.omega[None, :] * fr.G
-    absP = np.abs(P)
-    W = np.maximum(absP, gamma)
-    inv_w2 = 1.0 / W ** 2
-    tables = _JfTables(H=H, W=W, U=inv_w2, Mr=2 * H.real * inv_w2, Mi=-2 * H.imag * inv_w2,
-                       M2=(H.real ** 2 + H.imag ** 2) * inv_w2, road_wins=absP >= gamma)
-    _JF_CACHE[key] = (weakref.ref(fr, lambda _r, k=key: _JF_CACHE.pop(k, None)), tables)
-    return tables
+def tables_for(plant, gamma: float | None = None, road: str | None = None) -> JfTables:
+    """The J_f tables of ``plant``: a DesignProblem's own (for its γ and road, or others
+    given), or those of a FrequencyResponseSet (computed each call)."""
+    if isinstance(plant, DesignProblem):
+        return plant.with_settings(gamma, road).jf_tables
+    if isinstance(plant, FrequencyResponseSet):
+        return jf_tables(plant, GAMMA if gamma is None else gamma,
+                         "wheelbase" if road is None else road)
+    raise ParameterError(f"J_f needs a design problem or a frequency-response set, got "
+                         f"{type(plant).__name__}")
 
 
 #: Vectors per chunk of the batched J_f kernel (keeps the working set in cache).
@@ -145,9 +123,14 @@ JF_CHUNK = 8
 _EPS32 = float(np.finfo(np.float32).eps)
 
 
-def jf_from_response(Y: np.ndarray, fr: FrequencyResponseSet, gamma: float = GAMMA,
-                     road: str = "wheelbase", precision: str = "auto") -> JfResult:
-    """J_f of admittance responses ``Y`` (N·m·s/rad) on ``fr.omega``.
+def jf_from_response(Y: np.ndarray, fr: "FrequencyResponseSet | DesignProblem",
+                     gamma: float | None = None, road: str | None = None,
+                     precision: str = "auto") -> JfResult:
+    """J_f of admittance responses ``Y`` (N·m·s/rad) on the design frequencies.
+
+    ``fr``: a :class:`~synth.design.problem.DesignProblem` (its tables are reused: hold one
+    in loops) or a FrequencyResponseSet; ``gamma``, ``road``: default the problem's, or
+    16 and "wheelbase".
 
     ``Y``: complex (n_freq,) or (n_vec, n_freq).  Vectorised over vectors, models and
     frequencies through ``q = |1+YH|²/W² = U + Re Y·Mr + Im Y·Mi + |Y|²·M2`` (real
@@ -168,18 +151,24 @@ def jf_from_response(Y: np.ndarray, fr: FrequencyResponseSet, gamma: float = GAM
     Y = np.asarray(Y)
     single = Y.ndim == 1
     Y2d = np.atleast_2d(Y)
-    if Y2d.shape[-1] != fr.omega.size:
-        raise ParameterError(f"Y has {Y2d.shape[-1]} frequencies, the cache has {fr.omega.size}")
+    problem = fr.with_settings(gamma, road) if isinstance(fr, DesignProblem) else None
+    t = problem.jf_tables if problem is not None else tables_for(fr, gamma, road)
+    single_t = problem.jf_tables_single if problem is not None else None
+    if Y2d.shape[-1] != t.H.shape[1]:
+        raise ParameterError(f"Y has {Y2d.shape[-1]} frequencies, the cache has {t.H.shape[1]}")
     if not np.all(np.isfinite(Y2d)):
         raise ParameterError("admittance response has non-finite values")
-    t = _jf_tables(fr, gamma, road)
+    gamma = float(problem.gamma if problem is not None else (GAMMA if gamma is None else gamma))
     n_vec = Y2d.shape[0]
     J = np.empty(n_vec)
     best = np.empty(n_vec, dtype=np.int64)
     for lo in range(0, n_vec, JF_CHUNK):
         block = Y2d[lo:lo + JF_CHUNK]
         if precision == "auto":
-            J[lo:lo + JF_CHUNK], best[lo:lo + JF_CHUNK] = _jf_block_certified(block, t, gamma)
+            if single_t is None:
+                single_t = t.single()
+            J[lo:lo + JF_CHUNK], best[lo:lo + JF_CHUNK] = _jf_block_certified(
+                block, t, single_t, gamma)
         else:
             J[lo:lo + JF_CHUNK], best[lo:lo + JF_CHUNK] = _jf_block_double(block, t)
     mi, fi = np.unravel_index(best, t.W.shape)
@@ -189,8 +178,7 @@ def jf_from_response(Y: np.ndarray, fr: FrequencyResponseSet, gamma: float = GAM
     return JfResult(J, mi, fi, term)
 
 
-def _q_block(block: np.ndarray, t: _JfTables, dtype: type) -> np.ndarray:
-    tab = t if dtype is np.float64 else _single_tables(t)
+def _q_block(block: np.ndarray, tab: JfTables, dtype: type) -> np.ndarray:
     yr = block.real.astype(dtype)[:, None, :]
     yi = block.imag.astype(dtype)[:, None, :]
     q = yr * tab.Mr
@@ -200,20 +188,20 @@ def _q_block(block: np.ndarray, t: _JfTables, dtype: type) -> np.ndarray:
     return q.reshape(q.shape[0], -1)
 
 
-def _exact_J(block: np.ndarray, t: _JfTables, rows: np.ndarray, flat: np.ndarray) -> np.ndarray:
+def _exact_J(block: np.ndarray, t: JfTables, rows: np.ndarray, flat: np.ndarray) -> np.ndarray:
     m, f = np.unravel_index(flat, t.W.shape)
     with np.errstate(divide="ignore"):
         return t.W[m, f] / np.abs(1.0 + block[rows, f] * t.H[m, f])
 
 
-def _jf_block_double(block: np.ndarray, t: _JfTables) -> tuple[np.ndarray, np.ndarray]:
+def _jf_block_double(block: np.ndarray, t: JfTables) -> tuple[np.ndarray, np.ndarray]:
     flat = _q_block(block, t, np.float64).argmin(axis=1)
     return _exact_J(block, t, np.arange(block.shape[0]), flat), flat
 
 
-def _jf_block_certified(block: np.ndarray, t: _JfTables, gamma: float
+def _jf_block_certified(block: np.ndarray, t: JfTables, single: JfTables, gamma: float
                         ) -> tuple[np.ndarray, np.ndarray]:
-    q = _q_block(block, t, np.float32)
+    q = _q_block(block, single, np.float32)
     qmin = np.maximum(q.min(axis=1).astype(np.float64), 0.0)
     # absolute float32 error of q near the minimum (see jf_from_response), applied twice
     delta = 8.0 * _EPS32 * (2.0 / gamma + np.sqrt(qmin)) ** 2
@@ -237,28 +225,13 @@ def _jf_block_certified(block: np.ndarray, t: _JfTables, gamma: float
     return J, best
 
 
-_SINGLE_CACHE: dict[int, tuple[weakref.ref, _JfTables]] = {}
-
-
-def _single_tables(t: _JfTables) -> _JfTables:
-    hit = _SINGLE_CACHE.get(id(t))
-    if hit is not None and hit[0]() is t:
-        return hit[1]
-    single = _JfTables(H=t.H, W=t.W, U=t.U.astype(np.float32), Mr=t.Mr.astype(np.float32),
-                       Mi=t.Mi.astype(np.float32), M2=t.M2.astype(np.float32),
-                       road_wins=t.road_wins)
-    _SINGLE_CACHE[id(t)] = (weakref.ref(t, lambda _r, k=id(t): _SINGLE_CACHE.pop(k, None)),
-                            single)
-    return single
-
-
 # ------------------------------------------------------------------------------ eigen criteria
-def stability_from_eigenvalues(ev: np.ndarray, grid: ModelGrid,
-                               rule: StabilityRule = DEFAULT_RULE,
+def stability_from_eigenvalues(ev: np.ndarray, plant, rule: StabilityRule | None = None,
                                slow_bound: np.ndarray | None = None) -> StabilityVerdict:
     """The stability rule's verdict from closed-loop eigenvalues ``ev`` (n_models, n_modes)
-    (see :mod:`synth.design.stability`)."""
-    return judge(ev, grid, slow_bound, rule)
+    of ``plant`` (a ModelGrid or DesignProblem; see :mod:`synth.design.stability`)."""
+    rule = rule or getattr(plant, "rule", DEFAULT_RULE)
+    return judge(ev, plant, slow_bound, rule)
 
 
 def tan_phi(ev: np.ndarray) -> np.ndarray:
@@ -269,11 +242,12 @@ def tan_phi(ev: np.ndarray) -> np.ndarray:
     return np.where(sel, t, -np.inf)
 
 
-def jt_from_eigenvalues(ev: np.ndarray, grid: ModelGrid,
-                        stability: StabilityVerdict | None = None,
-                        rule: StabilityRule = DEFAULT_RULE) -> CriterionResult:
-    """J_t from closed-loop eigenvalues ``ev`` (n_models, n_modes)."""
-    stab = stability or stability_from_eigenvalues(ev, grid, rule)
+def jt_from_eigenvalues(ev: np.ndarray, plant, stability: StabilityVerdict | None = None,
+                        rule: StabilityRule | None = None) -> CriterionResult:
+    """J_t from closed-loop eigenvalues ``ev`` (n_models, n_modes) of ``plant`` (a
+    ModelGrid or DesignProblem)."""
+    stab = stability or stability_from_eigenvalues(ev, plant, rule)
+    grid = plant.grid if isinstance(plant, DesignProblem) else plant
     t = tan_phi(ev)
     i, j = np.unravel_index(int(np.argmax(t)), t.shape)
     J = float(t[i, j])
@@ -305,38 +279,41 @@ def _ties(per_model: np.ndarray, J: float) -> list[int]:
     return [int(m) for m in np.flatnonzero(per_model >= J * (1 - TIE_RTOL))]
 
 
-def stability(grid: ModelGrid, num: np.ndarray, den: np.ndarray,
-              rule: StabilityRule = DEFAULT_RULE) -> StabilityVerdict:
-    """The stability rule's verdict on the grid with admittance num/den in the loop."""
-    return stability_from_eigenvalues(closed_loop_eigenvalues(grid, num, den), grid, rule)
+def stability(plant, num: np.ndarray, den: np.ndarray,
+              rule: StabilityRule | None = None) -> StabilityVerdict:
+    """The stability rule's verdict with admittance num/den in the loop, on ``plant``: a
+    DesignProblem (its rule unless ``rule`` is given) or a ModelGrid (built into one)."""
+    problem = as_problem(plant, rule=rule)
+    ev = closed_loop_eigenvalues(problem, num, den)
+    return judge(ev, problem, problem.slow_bound, problem.rule)
 
 
-def jt(grid: ModelGrid, num: np.ndarray, den: np.ndarray,
-       rule: StabilityRule = DEFAULT_RULE) -> CriterionResult:
-    """J_t of the grid with admittance num/den in the loop (see the module docstring)."""
-    return jt_from_eigenvalues(closed_loop_eigenvalues(grid, num, den), grid, rule=rule)
+def jt(plant, num: np.ndarray, den: np.ndarray,
+       rule: StabilityRule | None = None) -> CriterionResult:
+    """J_t with admittance num/den in the loop on ``plant`` (a DesignProblem or ModelGrid;
+    see the module docstring)."""
+    problem = as_problem(plant, rule=rule)
+    ev = closed_loop_eigenvalues(problem, num, den)
+    return jt_from_eigenvalues(ev, problem.grid,
+                               judge(ev, problem, problem.slow_bound, problem.rule))
 
 
 # ------------------------------------------------------------------------------ front door
-def check_compatible(grid: ModelGrid, fr: FrequencyResponseSet) -> None:
-    """Raise ParameterError unless ``fr`` was computed from ``grid`` (same trims, version)."""
-    if len(fr) != len(grid) or fr.version != grid.version or not (
-            np.array_equal(fr.roll_deg, grid.roll_deg) and np.array_equal(fr.speed, grid.speed)):
-        raise ParameterError("the frequency-response cache does not belong to this model grid "
-                             f"(versions {fr.version!r} vs {grid.version!r}); rebuild it")
-
-
 def evaluate_admittance(num: np.ndarray, den: np.ndarray, Y: np.ndarray | None,
-                        grid: ModelGrid, fr: FrequencyResponseSet | None, criterion: str,
-                        gamma: float = GAMMA, road: str = "wheelbase",
-                        rule: StabilityRule = DEFAULT_RULE) -> CriterionResult:
-    """Evaluate ``criterion`` for Y = num/den; ``Y`` = its response on ``fr.omega`` (for J_f).
+                        grid, fr: FrequencyResponseSet | None = None, criterion: str = "Jf",
+                        gamma: float | None = None, road: str | None = None,
+                        rule: StabilityRule | None = None) -> CriterionResult:
+    """Evaluate ``criterion`` for Y = num/den; ``Y`` = its response on the design
+    frequencies (for J_f; computed if None).
 
-    ``stable`` is the stability rule's verdict (``rule``); for the "stability" criterion
-    J is the rule's smallest margin (1/s, ≥ 0 when admissible) and ``detail`` names the
-    binding clause."""
+    ``grid``: a :class:`~synth.design.problem.DesignProblem` (``fr`` and the settings are
+    then its own unless given) or a ModelGrid with its ``fr``.  ``stable`` is the
+    stability rule's verdict; for the "stability" criterion J is the rule's smallest
+    margin (1/s, ≥ 0 when admissible) and ``detail`` names the binding clause."""
     criterion = normalise_criterion(criterion)
-    stab = stability(grid, num, den, rule) if criterion != "Jt" else None
+    problem = as_problem(grid, fr, gamma, road, rule)
+    fr, gamma, road = problem.fr, problem.gamma, problem.road
+    stab = stability(problem, num, den) if criterion != "Jt" else None
     if criterion == "stability":
         return CriterionResult(
             criterion="stability", J=stab.margin, stable=stab.stable,
@@ -346,10 +323,9 @@ def evaluate_admittance(num: np.ndarray, den: np.ndarray, Y: np.ndarray | None,
                     "eigenvalue": [stab.eigenvalue.real, stab.eigenvalue.imag]},
             stability=stab)
     if criterion == "Jt":
-        return jt(grid, num, den, rule)
+        return jt(problem, num, den)
     if fr is None:
         raise ParameterError("J_f needs a frequency-response cache of the plant")
-    check_compatible(grid, fr)
     if fr.omega.shape != design_frequencies().shape or not np.allclose(
             fr.omega, design_frequencies(), rtol=1e-12):
         raise ParameterError("J_f is defined on the study's 100 design frequencies; this plant "
@@ -358,8 +334,8 @@ def evaluate_admittance(num: np.ndarray, den: np.ndarray, Y: np.ndarray | None,
     if Y is None:
         sj = 1j * fr.omega
         Y = np.polyval(num, sj) / np.polyval(den, sj)
-    res = jf_from_response(Y, fr, gamma, road)
-    tables = _jf_tables(fr, gamma, road)
+    res = jf_from_response(Y, problem)
+    tables = problem.jf_tables
     F = tables.W / np.abs(1.0 + np.asarray(Y)[None, :] * tables.H)
     ties = [{"roll_deg": float(fr.roll_deg[m]), "speed": float(fr.speed[m]),
              "omega": float(fr.omega[int(np.argmax(F[m]))])}
@@ -375,20 +351,21 @@ def evaluate_admittance(num: np.ndarray, den: np.ndarray, Y: np.ndarray | None,
 
 
 def evaluate_network(network: Any, values: Mapping[str, float] | np.ndarray,
-                     grid: ModelGrid, fr: FrequencyResponseSet | None, criterion: str,
-                     gamma: float = GAMMA, road: str = "wheelbase",
-                     rule: StabilityRule = DEFAULT_RULE) -> CriterionResult:
+                     grid, fr: FrequencyResponseSet | None = None, criterion: str = "Jf",
+                     gamma: float | None = None, road: str | None = None,
+                     rule: StabilityRule | None = None) -> CriterionResult:
     """Evaluate a network (a :class:`synth.networks.Network`) with element values.
 
     ``values``: {name: value} (k in N·m/rad, c in N·m·s/rad, b in kg·m²) or a vector in
     ``network.element_names`` order.  Values must be positive and finite.
     """
+    problem = as_problem(grid, fr, gamma, road, rule)
     num, den = network.admittance(values)
     Y = None
-    if fr is not None:
+    if problem.fr is not None:
         Y = network.frequency_response(values if isinstance(values, Mapping)
-                                       else np.asarray(values, float), fr.omega)
-    return evaluate_admittance(num, den, Y, grid, fr, criterion, gamma, road, rule)
+                                       else np.asarray(values, float), problem.fr.omega)
+    return evaluate_admittance(num, den, Y, problem, criterion=criterion)
 
 
 def normalise_criterion(name: str) -> str:

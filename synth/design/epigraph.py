@@ -24,12 +24,10 @@ import numpy as np
 from scipy.optimize import minimize
 
 from synth.design.closed_loop import closed_loop_hessenberg, hessenberg_eigenvalues
-from synth.design.criteria import (
-    JT_THRESHOLD, CriterionResult, _jf_tables, evaluate_admittance,
-)
+from synth.design.criteria import JT_THRESHOLD, CriterionResult, evaluate_admittance
 from synth.design.parameterisation import Parameterisation
-from synth.design.stability import DEFAULT_RULE, StabilityRule, model_margins, slow_bounds
-from synth.lti import FrequencyResponseSet, ModelGrid
+from synth.design.problem import DesignProblem
+from synth.design.stability import DEFAULT_RULE, model_margins
 
 __all__ = ["EpigraphProblem", "solve_slsqp", "verify", "evaluate_point", "mode_vectors",
            "OPTIMISER_SLACK", "FD_STEP", "Z_BOUNDS", "STABILITY_MARGIN"]
@@ -63,13 +61,12 @@ class EpigraphProblem:
     eigendecomposition is needed.
     """
 
-    def __init__(self, target: Parameterisation, grid: ModelGrid, fr: FrequencyResponseSet | None,
-                 criterion: str, gamma: float, road: str,
-                 rule: StabilityRule = DEFAULT_RULE):
-        self.target, self.grid, self.fr, self.criterion = target, grid, fr, criterion
-        self.gamma, self.road, self.rule = gamma, road, rule
+    def __init__(self, target: Parameterisation, problem: DesignProblem, criterion: str):
+        self.target, self.problem, self.criterion = target, problem, criterion
+        self.grid, self.fr = problem.grid, problem.fr
+        self.gamma, self.road, self.rule = problem.gamma, problem.road, problem.rule
         #: clause (b) bound of every model of the grid (1/s)
-        self.slow_bound = slow_bounds(grid, rule)
+        self.slow_bound = problem.slow_bound
         self.n = target.size
         self.t0 = 1.0
         self.enforce_stability = True
@@ -83,7 +80,7 @@ class EpigraphProblem:
         #: model indices the J_f epigraph constraints are built on (None: every model)
         self.jf_active: np.ndarray | None = None
         if criterion == "Jf":
-            self.tables = self._jf_full = _jf_tables(fr, gamma, road)
+            self.tables = self._jf_full = problem.jf_tables
 
     def set_jf_active(self, models: Sequence[int] | None) -> None:
         """Restrict the J_f epigraph constraints t ≥ J_m to ``models`` (None: all)."""
@@ -110,7 +107,7 @@ class EpigraphProblem:
 
     def matrices(self, z: np.ndarray) -> np.ndarray:
         num, den = self.target.admittance(z)
-        return closed_loop_hessenberg(self.grid, num, den, self.active)
+        return closed_loop_hessenberg(self.problem, num, den, self.active)
 
     # -- eigenvalues (cached per z) and the z-gradients of picked modes
     def eig(self, z: np.ndarray) -> np.ndarray:
@@ -290,13 +287,13 @@ def mode_vectors(M: np.ndarray, lam: np.ndarray) -> tuple[np.ndarray, np.ndarray
     return out[0], out[1]
 
 
-def evaluate_point(target: Parameterisation, z: np.ndarray, grid: ModelGrid,
-                   fr: FrequencyResponseSet | None, criterion: str, gamma: float, road: str,
-                   rule: StabilityRule = DEFAULT_RULE) -> CriterionResult:
+def evaluate_point(target: Parameterisation, z: np.ndarray, problem: DesignProblem,
+                   criterion: str) -> CriterionResult:
     """The criteria module's evaluation of ``target`` at ``z`` (every model, the rule)."""
     num, den = target.admittance(z)
+    fr = problem.fr
     Y = target.response(z[None, :], fr.omega)[0] if fr is not None else None
-    return evaluate_admittance(num, den, Y, grid, fr, criterion, gamma, road, rule)
+    return evaluate_admittance(num, den, Y, problem, criterion=criterion)
 
 
 def solve_slsqp(problem: "EpigraphProblem", v0: np.ndarray, max_iter: int):
@@ -312,7 +309,6 @@ def solve_slsqp(problem: "EpigraphProblem", v0: np.ndarray, max_iter: int):
 def verify(problem: "EpigraphProblem", z: np.ndarray) -> tuple[CriterionResult, bool]:
     """Independent evaluation at z on every model, and feasibility (stable, finite, PR)."""
     target = problem.target
-    final = evaluate_point(target, z, problem.grid, problem.fr, problem.criterion, problem.gamma,
-                      problem.road, problem.rule)
+    final = evaluate_point(target, z, problem.problem, problem.criterion)
     pr_ok = target.constraints(z).size == 0 or bool(np.all(target.constraints(z) >= -1e-9))
     return final, bool(final.stable and math.isfinite(final.J) and pr_ok)

@@ -30,6 +30,7 @@ from scipy.optimize import brentq
 
 from synth.design.closed_loop import closed_loop_eigenvalues
 from synth.design.criteria import stability_from_eigenvalues
+from synth.design.problem import DesignProblem, as_problem
 from synth.design.stability import DEFAULT_RULE, StabilityRule, StabilityVerdict
 from synth.design.parameterisation import Parameterisation, design_target
 from synth.errors import ParameterError
@@ -43,10 +44,10 @@ MODE_BANDS = {"wobble": WOBBLE_BAND, "weave": WEAVE_BAND}
 
 
 # ------------------------------------------------------------------ stable ranges (Table 5)
-def _verdict(target: Parameterisation, z: np.ndarray, grid: ModelGrid,
+def _verdict(target: Parameterisation, z: np.ndarray, problem: DesignProblem,
              rule: StabilityRule = DEFAULT_RULE) -> StabilityVerdict:
     num, den = target.admittance(z)
-    return stability_from_eigenvalues(closed_loop_eigenvalues(grid, num, den), grid, rule)
+    return stability_from_eigenvalues(closed_loop_eigenvalues(problem, num, den), problem, rule)
 
 
 def _end_report(target: Parameterisation, z: np.ndarray, grid: ModelGrid, value: float,
@@ -60,7 +61,7 @@ def _end_report(target: Parameterisation, z: np.ndarray, grid: ModelGrid, value:
 def stable_ranges(network: Any, params: Mapping[str, float], grid: ModelGrid,
                   names: Sequence[str] | None = None, limit_factor: float = 1e4,
                   step: float = 1.25, rtol: float = 1e-5,
-                  rule: StabilityRule = DEFAULT_RULE) -> dict:
+                  rule: StabilityRule | None = None) -> dict:
     """One-parameter stable ranges: {"ranges": {name: {"min", "max", "at_min", "at_max"}}}.
 
     ``min``/``max`` are the boundary values (None if stability persists to
@@ -71,6 +72,8 @@ def stable_ranges(network: Any, params: Mapping[str, float], grid: ModelGrid,
     """
     target = design_target(network)
     z0 = target.z_from(params)
+    grid = as_problem(grid, rule=rule)     # the loop and bounds built once for every end
+    rule = grid.rule
     base = _verdict(target, z0, grid, rule)
     if not base.stable:
         raise ParameterError(

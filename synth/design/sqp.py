@@ -64,12 +64,13 @@ import numpy as np
 
 from synth.design.closed_loop import closed_loop_hessenberg, hessenberg_eigenvalues
 from synth.design.criteria import (
-    GAMMA, CriterionResult, check_compatible, jf_from_response, normalise_criterion, stability,
+    CriterionResult, jf_from_response, normalise_criterion, stability,
 )
 from synth.design.epigraph import (
     OPTIMISER_SLACK, EpigraphProblem, evaluate_point, solve_slsqp, verify,
 )
-from synth.design.stability import DEFAULT_RULE, StabilityRule, model_margins, slow_bounds
+from synth.design.problem import DesignProblem, as_problem
+from synth.design.stability import StabilityRule, model_margins
 from synth.design.parameterisation import (
     BiquadraticParameterisation, Parameterisation, design_target, hand_start,
 )
@@ -278,6 +279,16 @@ def _polish(problem: EpigraphProblem, z: np.ndarray, final: CriterionResult, max
     return z, final, nit_total, gained
 
 
+#: A start that ends outside the stability rule by less than this margin (1/s) gets one
+#: more constrained run from its end point (see :func:`_run_start`).
+REPAIR_MARGIN = 0.05
+
+
+def _repairable(final: CriterionResult) -> bool:
+    st = final.stability
+    return st is not None and not st.admissible and st.margin > -REPAIR_MARGIN
+
+
 def _run_start(problem: EpigraphProblem, label: str, z0: np.ndarray, max_iter: int) -> StartOutcome:
     """One SLSQP run.  For J_f the stability constraints are first left out (J_f alone is
     ~100× cheaper than the eigenvalues); if the independent check finds the result stable,
@@ -311,9 +322,20 @@ def _run_start(problem: EpigraphProblem, label: str, z0: np.ndarray, max_iter: i
             early = (f"; stopped early: relaxed optimum J = {final.J:.6g} (unstable) ≥ best "
                      f"so far {incumbent:.6g}, stability phase skipped")
             break
+    repaired = ""
+    if not feasible and not early and problem.enforce_stability and _repairable(final):
+        # the budget ran out just outside the rule (typically a few 1e-4 1/s on one trim):
+        # one more constrained run from the end point, with a fresh budget
+        problem.t0 = max(final.J, 1e-9) if math.isfinite(final.J) else problem.t0
+        z2, success, message, nit, note = _solve(problem, np.append(z, 1.0), max_iter, True, z)
+        nit_total += nit
+        cand, ok = verify(problem, z2)
+        if ok:
+            z, final, feasible = z2, cand, True
+            repaired = "; repaired by one more constrained run from its end point"
     mode = ("stability constraints enforced" if problem.enforce_stability
             else "stability constraints not enforced" if early
-            else "stability constraints inactive (verified)") + note + early
+            else "stability constraints inactive (verified)") + note + early + repaired
     far = problem.incumbent is not None and final.J > problem.incumbent * (1 + POLISH_WITHIN)
     if feasible and problem.criterion == "Jf" and far:
         mode += f"; not polished (more than {POLISH_WITHIN:.0%} above the best so far)"
@@ -339,11 +361,9 @@ def _run_start(problem: EpigraphProblem, label: str, z0: np.ndarray, max_iter: i
         else final.stability.to_dict())
 
 
-def _screened_random_starts(target: Parameterisation, grid: ModelGrid,
-                            fr: FrequencyResponseSet | None, criterion: str,
+def _screened_random_starts(target: Parameterisation, design: DesignProblem, criterion: str,
                             rng: np.random.Generator, n_random: int, spread: float,
-                            screen: int | None, gamma: float, road: str,
-                            rule: StabilityRule = DEFAULT_RULE) -> list[tuple[str, np.ndarray]]:
+                            screen: int | None) -> list[tuple[str, np.ndarray]]:
     """``n_random`` starts picked from a pool of random candidates (deterministic in rng).
 
     The pool is ranked by the criterion (J_f batched, no stability; J_t with its
@@ -357,12 +377,12 @@ def _screened_random_starts(target: Parameterisation, grid: ModelGrid,
                     (16 if criterion == "Jf" else 3) * n_random, n_random)
     pool = np.clip(np.array(target.random_starts(rng, pool_size, spread)), *target.bounds)
     if criterion == "Jf":
-        score = jf_from_response(target.response(pool, fr.omega), fr, gamma, road).J
+        score = jf_from_response(target.response(pool, design.fr.omega), design).J
         stable_of = {}
     else:
         score, stable_of = np.empty(pool_size), {}
         for i, z in enumerate(pool):
-            res = evaluate_point(target, z, grid, fr, "Jt", gamma, road, rule)
+            res = evaluate_point(target, z, design, "Jt")
             score[i] = res.J
             stable_of[i] = res.stable
     order = np.argsort(score, kind="stable")
@@ -375,7 +395,7 @@ def _screened_random_starts(target: Parameterisation, grid: ModelGrid,
             continue
         if i not in stable_of:
             num, den = target.admittance(pool[i])
-            stable_of[i] = stability(grid, num, den, rule).stable
+            stable_of[i] = stability(design, num, den).stable
         (chosen if stable_of[i] else fallback).append(int(i))
     picked = (chosen + fallback)[:n_random]
     return [(f"random {k} (best of {pool_size} screened)", pool[i]) for k, i in enumerate(picked)]
@@ -395,9 +415,8 @@ SCREEN_SENTINEL_CHECKS = 200
 SCREEN_NETWORKS = 3
 
 
-def _screen_network(name: str, grid: ModelGrid, fr: FrequencyResponseSet, gamma: float,
-                    road: str, sentinels: list[int] | None = None,
-                    rule: StabilityRule = DEFAULT_RULE) -> dict:
+def _screen_network(name: str, design: DesignProblem, sentinels: list[int] | None = None
+                    ) -> dict:
     """Best stable point of network ``name`` on its screening grid (see :data:`SCREEN_SPAN`):
     {"network", "J", "params", "vectors", "checked"}; "J" None if no checked point is stable.
 
@@ -406,7 +425,7 @@ def _screen_network(name: str, grid: ModelGrid, fr: FrequencyResponseSet, gamma:
     full check joins ``sentinels`` (shared across networks, so the grid's least stable trims
     are soon all sentinels).  At most SCREEN_STABLE_CHECKS full checks per network."""
     sentinels = [] if sentinels is None else sentinels
-    bounds = slow_bounds(grid, rule)
+    fr, rule, bounds = design.fr, design.rule, design.slow_bound
     net = design_target(name)
     n = net.size
     points = SCREEN_POINTS_3 if n <= 3 else SCREEN_POINTS_4
@@ -418,18 +437,18 @@ def _screen_network(name: str, grid: ModelGrid, fr: FrequencyResponseSet, gamma:
         Y = net.response(Z, fr.omega)
     ok = np.all(np.isfinite(Y), axis=1)          # a pole exactly on a design frequency
     J = np.full(len(Z), np.inf)
-    J[ok] = jf_from_response(Y[ok], fr, gamma, road).J
+    J[ok] = jf_from_response(Y[ok], design).J
     out = {"network": name, "J": None, "params": None, "vectors": int(len(Z)), "checked": 0}
     for i in np.argsort(J, kind="stable")[:SCREEN_SENTINEL_CHECKS]:
         if not np.isfinite(J[i]) or out["checked"] >= SCREEN_STABLE_CHECKS:
             break
         num, den = net.admittance(Z[i])
         if sentinels:
-            ev = hessenberg_eigenvalues(closed_loop_hessenberg(grid, num, den, sentinels), 1)
+            ev = hessenberg_eigenvalues(closed_loop_hessenberg(design, num, den, sentinels), 1)
             if np.any(model_margins(ev, bounds[sentinels], rule)[0] < 0):
                 continue
         out["checked"] += 1
-        verdict = stability(grid, num, den, rule)
+        verdict = stability(design, num, den)
         if verdict.stable:
             out.update(J=float(J[i]), params=net.params(Z[i]))
             break
@@ -437,9 +456,8 @@ def _screen_network(name: str, grid: ModelGrid, fr: FrequencyResponseSet, gamma:
     return out
 
 
-def _boundary_starts(target: BiquadraticParameterisation, grid: ModelGrid,
-                     fr: FrequencyResponseSet | None, criterion: str, max_iter: int,
-                     gamma: float, road: str, rule: StabilityRule,
+def _boundary_starts(target: BiquadraticParameterisation, design: DesignProblem,
+                     criterion: str, max_iter: int,
                      known: Mapping[str, "OptimizationResult"] | None = None,
                      screening: list | None = None) -> list[tuple[str, np.ndarray]]:
     """SC-5 starts at the SQP optima of boundary networks, each written as a biquadratic
@@ -454,7 +472,7 @@ def _boundary_starts(target: BiquadraticParameterisation, grid: ModelGrid,
     run_from: dict[str, list | None] = {n: None for n in names}
     if criterion == "Jf":
         sentinels: list[int] = []
-        screened = [_screen_network(n, grid, fr, gamma, road, sentinels, rule) for n in names
+        screened = [_screen_network(n, design, sentinels) for n in names
                     if not (n in known and known[n].criterion == criterion)]
         ranked = sorted((s for s in screened if s["J"] is not None), key=lambda s: s["J"])
         chosen = {s["network"] for s in ranked[:SCREEN_NETWORKS]}
@@ -468,9 +486,9 @@ def _boundary_starts(target: BiquadraticParameterisation, grid: ModelGrid,
     for name in names:
         res = known.get(name)
         if res is None or res.criterion != criterion:
-            res = optimize_network(name, grid, fr, criterion, starts=run_from.get(name),
-                                   n_random=0, max_iter=max_iter, gamma=gamma, road=road,
-                                   rule=rule, raise_if_infeasible=False)
+            res = optimize_network(name, design, criterion=criterion,
+                                   starts=run_from.get(name), n_random=0, max_iter=max_iter,
+                                   raise_if_infeasible=False)
         if not res.stable:
             continue
         num, den = design_target(name).admittance(design_target(name).z_from(res.params))
@@ -488,17 +506,21 @@ def _rule_margin(outcome: StartOutcome) -> float:
     return -math.inf if margin is None else float(margin)
 
 
-def optimize_network(network: Any, grid: ModelGrid, fr: FrequencyResponseSet | None,
+def optimize_network(network: Any, grid: "ModelGrid | DesignProblem",
+                     fr: FrequencyResponseSet | None = None,
                      criterion: str = "Jf", starts: Sequence[Mapping[str, float]] | None = None,
                      n_random: int = 4, seed: int = 0, max_iter: int = 100,
-                     gamma: float = GAMMA, road: str = "wheelbase", spread: float = 10.0,
-                     rule: StabilityRule = DEFAULT_RULE,
+                     gamma: float | None = None, road: str | None = None, spread: float = 10.0,
+                     rule: StabilityRule | None = None,
                      raise_if_infeasible: bool = True, screen: int | None = None,
                      boundary_results: Mapping[str, OptimizationResult] | None = None
                      ) -> OptimizationResult:
     """SQP (SLSQP) minimisation of ``criterion`` ("Jt" or "Jf") over a network's parameters.
 
     ``network``: 'SC-1'…'SC-5', a network string, a Network or a Parameterisation.
+    ``grid``: a :class:`~synth.design.problem.DesignProblem` (``fr``, ``gamma``, ``road``
+    and ``rule`` default to its own), or a ModelGrid with its ``fr`` (defaults γ = 16,
+    the wheelbase road, :data:`~synth.design.stability.DEFAULT_RULE`).
     ``starts``: explicit start parameter dicts (default: the hand start, and for SC-5 also
     the optima of boundary networks — on J_t all of :data:`SC5_BOUNDARY_NETWORKS`, on J_f
     the :data:`SCREEN_NETWORKS` best screened, listed in the result's ``screening`` — so
@@ -517,14 +539,14 @@ def optimize_network(network: Any, grid: ModelGrid, fr: FrequencyResponseSet | N
     criterion = normalise_criterion(criterion)
     if criterion == "stability":
         raise ParameterError("optimise 'Jt' or 'Jf'; 'stability' is a constraint, not a criterion")
-    if criterion == "Jf":
-        if fr is None:
-            raise ParameterError("J_f needs the plant's frequency-response cache")
-        check_compatible(grid, fr)
+    design = as_problem(grid, fr, gamma, road, rule)
+    if criterion == "Jf" and design.fr is None:
+        raise ParameterError("J_f needs the plant's frequency-response cache")
     if n_random < 0 or max_iter < 1:
         raise ParameterError("n_random must be ≥ 0 and max_iter ≥ 1")
     target = design_target(network)
-    problem = EpigraphProblem(target, grid, fr, criterion, gamma, road, rule)
+    rule = design.rule
+    problem = EpigraphProblem(target, design, criterion)
 
     start_list: list[tuple[str, np.ndarray]] = []
     if starts is None:
@@ -536,13 +558,13 @@ def optimize_network(network: Any, grid: ModelGrid, fr: FrequencyResponseSet | N
     screening: list | None = None
     if starts is None and isinstance(target, BiquadraticParameterisation):
         screening = [] if criterion == "Jf" else None
-        boundary = _boundary_starts(target, grid, fr, criterion, max_iter, gamma, road,
-                                    rule, boundary_results, screening)
+        boundary = _boundary_starts(target, design, criterion, max_iter, boundary_results,
+                                    screening)
         # J_f: the boundary optima first, best first, so early stopping has an incumbent
         start_list = boundary + start_list if criterion == "Jf" else start_list + boundary
     rng = np.random.default_rng(seed)
-    start_list += _screened_random_starts(target, grid, fr, criterion, rng, n_random, spread,
-                                          screen, gamma, road, rule)
+    start_list += _screened_random_starts(target, design, criterion, rng, n_random, spread,
+                                          screen)
 
     outcomes = []
     problem.incumbent = None
@@ -574,7 +596,7 @@ def optimize_network(network: Any, grid: ModelGrid, fr: FrequencyResponseSet | N
                                   screening=screening)
     best = min(good, key=lambda o: o.J)
     z = target.z_from(best.params)
-    evaluation = evaluate_point(target, z, grid, fr, criterion, gamma, road, rule)
+    evaluation = evaluate_point(target, z, design, criterion)
     num, den = target.admittance(z)
     lead = den[np.flatnonzero(den)[0]]                 # report a monic denominator
     num, den = num / lead, den / lead

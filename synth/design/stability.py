@@ -28,7 +28,6 @@ Example::
 from __future__ import annotations
 
 import math
-import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -163,26 +162,28 @@ def slow_bounds_from_reference(rho_nom: np.ndarray, rule: StabilityRule = DEFAUL
     return np.maximum(np.asarray(rho_nom, float), 0.0) + rule.tau
 
 
-_REFERENCE_CACHE: dict[tuple[int, float, float], tuple[weakref.ref, np.ndarray]] = {}
+def nominal_reference(plant, rule: StabilityRule = DEFAULT_RULE) -> np.ndarray:
+    """ρ_nom of every model of ``plant`` (1/s): a ModelGrid, SteeringLoop or DesignProblem
+    (computed each call: a :class:`~synth.design.problem.DesignProblem` keeps its own)."""
+    ev = closed_loop_eigenvalues(plant, np.array([rule.nominal_damper]), np.array([1.0]))
+    return nominal_slow_real_parts(ev, rule)
 
 
-def nominal_reference(grid: ModelGrid, rule: StabilityRule = DEFAULT_RULE) -> np.ndarray:
-    """ρ_nom of every model of ``grid`` (1/s), computed once per live grid and damper."""
-    key = (id(grid), rule.nominal_damper, rule.cutoff)
-    hit = _REFERENCE_CACHE.get(key)
-    if hit is not None and hit[0]() is grid:
-        return hit[1]
-    ev = closed_loop_eigenvalues(grid, np.array([rule.nominal_damper]), np.array([1.0]))
-    rho = nominal_slow_real_parts(ev, rule)
-    rho.setflags(write=False)
-    _REFERENCE_CACHE[key] = (weakref.ref(grid, lambda _r, k=key: _REFERENCE_CACHE.pop(k, None)),
-                             rho)
-    return rho
+def _same_reference(a: StabilityRule, b: StabilityRule) -> bool:
+    return (a.tau, a.cutoff, a.nominal_damper) == (b.tau, b.cutoff, b.nominal_damper)
 
 
-def slow_bounds(grid: ModelGrid, rule: StabilityRule = DEFAULT_RULE) -> np.ndarray:
-    """Clause (b) bound of every model of ``grid`` (1/s)."""
-    return slow_bounds_from_reference(nominal_reference(grid, rule), rule)
+def slow_bounds(plant, rule: StabilityRule = DEFAULT_RULE) -> np.ndarray:
+    """Clause (b) bound of every model of ``plant`` (1/s): a design problem's own (kept
+    with it) when its rule has the same reference, else computed."""
+    own, own_rule = getattr(plant, "slow_bound", None), getattr(plant, "rule", None)
+    if own is not None and isinstance(own_rule, StabilityRule) and _same_reference(own_rule, rule):
+        return own
+    return slow_bounds_from_reference(nominal_reference(plant, rule), rule)
+
+
+def _grid_of(plant) -> ModelGrid:
+    return plant if isinstance(plant, ModelGrid) else getattr(plant, "grid", plant)
 
 
 # ------------------------------------------------------------------------------ margins
@@ -208,17 +209,19 @@ def model_margins(eigenvalues: np.ndarray, slow_bound: np.ndarray,
     return m[np.arange(m.shape[0]), arg], arg
 
 
-def judge(eigenvalues: np.ndarray, grid: ModelGrid, slow_bound: np.ndarray | None = None,
+def judge(eigenvalues: np.ndarray, plant, slow_bound: np.ndarray | None = None,
           rule: StabilityRule = DEFAULT_RULE) -> StabilityVerdict:
-    """The rule's verdict from closed-loop ``eigenvalues`` (n_models, n_modes) of ``grid``.
+    """The rule's verdict from closed-loop ``eigenvalues`` (n_models, n_modes) of ``plant``
+    (a ModelGrid, SteeringLoop or DesignProblem, for the trim labels).
 
-    ``slow_bound``: clause (b) bounds (n_models,); default :func:`slow_bounds` of ``grid``.
+    ``slow_bound``: clause (b) bounds (n_models,); default :func:`slow_bounds` of ``plant``.
     """
+    grid = _grid_of(plant)
     ev = np.asarray(eigenvalues)
     if ev.ndim != 2 or ev.shape[0] != len(grid):
         raise ParameterError(f"eigenvalues of shape {ev.shape} do not match a grid of "
                              f"{len(grid)} models")
-    bound_b = slow_bounds(grid, rule) if slow_bound is None else np.asarray(slow_bound, float)
+    bound_b = slow_bounds(plant, rule) if slow_bound is None else np.asarray(slow_bound, float)
     margins = mode_margins(ev, bound_b, rule)
     osc = np.abs(ev.imag) > rule.cutoff
     margin_a = float(np.min(np.where(osc, margins, np.inf), initial=np.inf))
@@ -238,7 +241,8 @@ def judge(eigenvalues: np.ndarray, grid: ModelGrid, slow_bound: np.ndarray | Non
         margin_a=margin_a, margin_b=margin_b, rule=rule)
 
 
-def judge_admittance(grid: ModelGrid, num: np.ndarray, den: np.ndarray,
+def judge_admittance(plant, num: np.ndarray, den: np.ndarray,
                      rule: StabilityRule = DEFAULT_RULE) -> StabilityVerdict:
-    """The rule's verdict for the admittance Y = num/den (highest power first) on ``grid``."""
-    return judge(closed_loop_eigenvalues(grid, num, den), grid, rule=rule)
+    """The rule's verdict for the admittance Y = num/den (highest power first) on ``plant``
+    (a ModelGrid, SteeringLoop or DesignProblem)."""
+    return judge(closed_loop_eigenvalues(plant, num, den), plant, rule=rule)

@@ -11,12 +11,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from synth.lti import FrequencyResponseSet, ModelGrid
+from synth.design.problem import DesignProblem
 from synth.paper.settings import PaperSettings
 from synth.paper.tables import Table
 
@@ -35,6 +37,11 @@ class PaperContext:
     results: dict[str, Any] = field(default_factory=dict)
     designs: dict[str, Admittance] = field(default_factory=dict)
     artefacts: list[str] = field(default_factory=list)
+
+    @cached_property
+    def problem(self) -> DesignProblem:
+        """The design problem of the plant (its loop and the rule's bounds built once)."""
+        return DesignProblem(self.grid, self.fr)
 
     @property
     def figures_dir(self) -> Path:

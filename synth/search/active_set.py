@@ -76,7 +76,7 @@ import numpy as np
 
 from synth.design.closed_loop import closed_loop_eigenvalues
 from synth.design.criteria import (
-    GAMMA, evaluate_admittance, jf_from_response,
+    evaluate_admittance, jf_from_response,
 )
 from synth.design.parameterisation import (
     MATCH_FREQUENCY, Parameterisation, design_target, hand_start,
@@ -84,7 +84,8 @@ from synth.design.parameterisation import (
 # the optimisation core shared with synth.design.sqp (the J_f epigraph problem, SLSQP)
 from synth.design.epigraph import Z_BOUNDS, EpigraphProblem, solve_slsqp
 from synth.design.sqp import optimize_network
-from synth.design.stability import DEFAULT_RULE, StabilityRule, model_margins, slow_bounds
+from synth.design.problem import DesignProblem, as_problem, fr_rows
+from synth.design.stability import StabilityRule, model_margins
 from synth.errors import SynthError
 from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.networks import Network
@@ -165,16 +166,13 @@ class _Check:
 
 @dataclass
 class _Family:
-    """State shared by the starts of one family: plant, active trims, sub-grid cache."""
+    """State shared by the starts of one family: plant, active trims, sub-problem cache."""
 
     target: Parameterisation
-    grid: ModelGrid
-    fr: FrequencyResponseSet
+    problem: DesignProblem
     max_iter: int
-    rule: StabilityRule = DEFAULT_RULE
     active: set[int] = field(default_factory=set)
-    subsets: dict[tuple[int, ...], tuple[ModelGrid, FrequencyResponseSet]] = field(
-        default_factory=dict)
+    subsets: dict[tuple[int, ...], DesignProblem] = field(default_factory=dict)
     full_checks: int = 0
     #: J_f-only relaxed optima already followed (a start reaching one again is a repeat)
     seen: list[np.ndarray] = field(default_factory=list)
@@ -182,18 +180,31 @@ class _Family:
     def repeats(self, z: np.ndarray) -> bool:
         return any(np.all(np.abs(z - s) < math.log(SAME_POINT_FACTOR)) for s in self.seen)
 
-    def sub_plant(self) -> tuple[ModelGrid, FrequencyResponseSet]:
+    @property
+    def grid(self) -> ModelGrid:
+        return self.problem.grid
+
+    @property
+    def fr(self) -> FrequencyResponseSet:
+        return self.problem.fr
+
+    @property
+    def rule(self) -> StabilityRule:
+        return self.problem.rule
+
+    def sub_problem(self) -> DesignProblem:
+        """The design problem on the active trims (its slow-mode bounds the full grid's)."""
         idx = tuple(sorted(self.active))
         hit = self.subsets.get(idx)
         if hit is None:
-            hit = self.subsets[idx] = (self.grid.subset(list(idx)), fr_subset(self.fr, idx))
+            hit = self.subsets[idx] = self.problem.subset(list(idx))
         return hit
 
     def jf_per_trim(self, z: np.ndarray) -> np.ndarray:
         """max over frequencies of W/|1 + jωYG| for every trim (all 560 × 100 pairs)."""
+        t = self.problem.jf_tables
         Y = self.target.response(z[None, :], self.fr.omega)[0]
-        F = _jf_weights(self.fr) / np.abs(1.0 + Y[None, :] * _jf_h(self.fr))
-        return F.max(axis=1)
+        return (t.W / np.abs(1.0 + Y[None, :] * t.H)).max(axis=1)
 
     def check(self, z: np.ndarray) -> _Check:
         """J_f on every pair and the eigenvalues of every trim, unless the active trims'
@@ -202,40 +213,23 @@ class _Family:
         num, den = self.target.admittance(z)
         Jm = self.jf_per_trim(z)
         idx = np.fromiter(sorted(self.active), int)
-        bounds = slow_bounds(self.grid, self.rule)
+        bounds = self.problem.slow_bound
         margin = np.full(len(self.grid), np.inf)
-        ev = closed_loop_eigenvalues(self.sub_plant()[0], num, den)
+        ev = closed_loop_eigenvalues(self.sub_problem(), num, den)
         margin[idx] = model_margins(ev, bounds[idx], self.rule)[0]
         if not np.any(margin[idx] < 0):
             self.full_checks += 1
-            ev = closed_loop_eigenvalues(self.grid, num, den)
+            ev = closed_loop_eigenvalues(self.problem, num, den)
             margin = model_margins(ev, bounds, self.rule)[0]
         return _Check(J=float(Jm.max()), Jm=Jm, margin=margin)
 
 
 def fr_subset(fr: FrequencyResponseSet, index) -> FrequencyResponseSet:
     """The responses of the trims at ``index`` (same frequencies and version)."""
-    idx = np.asarray(index)
-    return FrequencyResponseSet(omega=fr.omega, G=fr.G[idx], P_front=fr.P_front[idx],
-                                P_rear=fr.P_rear[idx], roll_deg=fr.roll_deg[idx],
-                                speed=fr.speed[idx], wheelbase=fr.wheelbase[idx],
-                                version=fr.version)
+    return fr_rows(fr, np.asarray(index))
 
 
-def _jf_weights(fr: FrequencyResponseSet) -> np.ndarray:
-    """W = max(|P11|, γ) per (trim, frequency), cached on the response set."""
-    if "search.W" not in fr._cache:
-        fr._cache["search.W"] = np.maximum(np.abs(fr.P11), GAMMA)
-    return fr._cache["search.W"]
-
-
-def _jf_h(fr: FrequencyResponseSet) -> np.ndarray:
-    if "search.H" not in fr._cache:
-        fr._cache["search.H"] = 1j * fr.omega[None, :] * fr.G
-    return fr._cache["search.H"]
-
-
-def screened_starts(target: Parameterisation, fr: FrequencyResponseSet,
+def screened_starts(target: Parameterisation, problem: "DesignProblem | FrequencyResponseSet",
                     rng: np.random.Generator, n_starts: int, spread: float = 10.0
                     ) -> list[tuple[str, np.ndarray, float]]:
     """(label, z, J_f) of the hand start and the ``n_starts`` best distinct random
@@ -248,6 +242,7 @@ def screened_starts(target: Parameterisation, fr: FrequencyResponseSet,
         pool = np.clip(np.array(target.random_starts(rng, POOL_PER_START * n_starts, spread)),
                        *bounds)
     cands = np.vstack([hand[None, :], pool])
+    fr = problem.fr if isinstance(problem, DesignProblem) else problem   # or a response set
     Y = target.response(cands, fr.omega)
     bad = ~np.all(np.isfinite(Y), axis=1)
     if bad.any():
@@ -259,7 +254,7 @@ def screened_starts(target: Parameterisation, fr: FrequencyResponseSet,
         bad = ~np.all(np.isfinite(Y), axis=1)
     score = np.full(len(cands), np.inf)
     if (~bad).any():
-        score[~bad] = jf_from_response(Y[~bad], fr).J
+        score[~bad] = jf_from_response(Y[~bad], problem).J
     order = [i for i in [0] + [int(i) for i in np.argsort(score[1:], kind="stable") + 1]
              if math.isfinite(score[i])]
     kept: list[int] = []
@@ -278,8 +273,7 @@ def screened_starts(target: Parameterisation, fr: FrequencyResponseSet,
 def _jf_relaxed(fam: _Family, z0: np.ndarray) -> np.ndarray:
     """J_f-only SLSQP on the active trims from ``z0`` (no eigenvalues): the epigraph
     problem of :mod:`synth.design.sqp` with its stability constraints left out."""
-    sub_grid, sub_fr = fam.sub_plant()
-    problem = EpigraphProblem(fam.target, sub_grid, sub_fr, "Jf", GAMMA, "wheelbase", fam.rule)
+    problem = EpigraphProblem(fam.target, fam.sub_problem(), "Jf")
     problem.enforce_stability = False
     problem.t0 = max(float(problem.jf_models(z0, False)[0].max()), 1e-9)
     try:
@@ -294,10 +288,9 @@ def _jf_relaxed(fam: _Family, z0: np.ndarray) -> np.ndarray:
 
 def _constrained_relaxed(fam: _Family, z0: np.ndarray) -> tuple[np.ndarray, bool]:
     """:func:`optimize_network` (J_f with the stability constraints) on the active trims."""
-    sub_grid, sub_fr = fam.sub_plant()
-    res = optimize_network(fam.target, sub_grid, sub_fr, criterion="Jf",
+    res = optimize_network(fam.target, fam.sub_problem(), criterion="Jf",
                            starts=[fam.target.params(z0)], n_random=0,
-                           max_iter=fam.max_iter, rule=fam.rule, raise_if_infeasible=False)
+                           max_iter=fam.max_iter, raise_if_infeasible=False)
     return fam.target.z_from(res.params), bool(res.stable and res.J is not None)
 
 
@@ -351,7 +344,7 @@ def _worst(idx: np.ndarray, key: np.ndarray) -> set[int]:
     return set(idx[np.argsort(key[idx], kind="stable")][:ADD_PER_ROUND].tolist())
 
 
-def parent_starts(target: Parameterisation, fr: FrequencyResponseSet,
+def parent_starts(target: Parameterisation, problem: "DesignProblem | FrequencyResponseSet",
                   warm: Sequence[tuple[str, Mapping[str, float | str]]]
                   ) -> tuple[list[tuple[str, np.ndarray, float]],
                              list[tuple[str, np.ndarray, float]]]:
@@ -385,7 +378,7 @@ def parent_starts(target: Parameterisation, fr: FrequencyResponseSet,
         cands = np.repeat(z[None, :], 1 + len(WARM_DECADES), axis=0)
         cands[1:, j] = np.clip(math.log(y / w ** p)
                                + sign * np.log(10.0) * np.array(WARM_DECADES), lo, hi)
-        score = _scores(target, fr, cands)
+        score = _scores(target, problem, cands)
         label = f"parent {key} ({removed[0]} {limit})"
         if math.isfinite(score[0]):
             limits.append((label + " at its limit", cands[0], float(score[0])))
@@ -396,21 +389,23 @@ def parent_starts(target: Parameterisation, fr: FrequencyResponseSet,
     return limits, screened
 
 
-def _scores(target: Parameterisation, fr: FrequencyResponseSet, cands: np.ndarray
+def _scores(target: Parameterisation, problem: "DesignProblem | FrequencyResponseSet",
+            cands: np.ndarray
             ) -> np.ndarray:
     """J_f of each candidate on all pairs (inf where Y is not finite)."""
+    fr = problem.fr if isinstance(problem, DesignProblem) else problem   # or a response set
     Y = target.response(cands, fr.omega)
     ok = np.all(np.isfinite(Y), axis=1)
     score = np.full(len(cands), np.inf)
     if ok.any():
-        score[ok] = jf_from_response(Y[ok], fr).J
+        score[ok] = jf_from_response(Y[ok], problem).J
     return score
 
 
 def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyResponseSet, *,
                         criterion: str, seed: int, n_starts: int, max_iter: int,
-                        warm_starts: Sequence[tuple[str, Mapping[str, float | str]]] = ()
-                        ) -> dict[str, Any]:
+                        warm_starts: Sequence[tuple[str, Mapping[str, float | str]]] = (),
+                        problem: DesignProblem | None = None) -> dict[str, Any]:
     """Optimise a network's element values for J_f by constraint generation over trims.
 
     The task contract of :mod:`synth.search.methods`; ``n_starts`` random starts (plus the
@@ -423,19 +418,22 @@ def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyRe
     ``UNSTABLE_LINEAGE_FAILURES`` failed starts.  Returns the best stable design found,
     re-evaluated
     exactly on the whole grid (``stable=False`` and ``J=inf`` when no start gives a
-    design stable at every trim).
+    design stable at every trim).  ``problem``: the plant's
+    :class:`~synth.design.problem.DesignProblem` if the caller holds one (a search
+    worker does), else built from ``grid`` and ``fr``.
     """
+    problem = problem if problem is not None else as_problem(grid, fr)
     if criterion != "Jf":
         from synth.search.methods import optimize_sqp
 
         return optimize_sqp(subject, grid, fr, criterion=criterion, seed=seed,
-                            n_starts=n_starts, max_iter=max_iter)
+                            n_starts=n_starts, max_iter=max_iter, problem=problem)
     t_begin = time.perf_counter()
     exact = design_target(subject)
     target = fast_target(exact)     # compiled admittance in the loop; exact at the end
-    fam = _Family(target, grid, fr, max_iter)
-    limits, warm = parent_starts(target, fr, list(warm_starts))
-    starts = screened_starts(target, fr, np.random.default_rng(seed), n_starts)
+    fam = _Family(target, problem, max_iter)
+    limits, warm = parent_starts(target, problem, list(warm_starts))
+    starts = screened_starts(target, problem, np.random.default_rng(seed), n_starts)
     first = min(limits + warm + starts[:1], key=lambda s: s[2])[1]
     # pass 1 (J_f alone) is cheap: every start takes it, the parents' ones too
     starts = sorted(starts + warm, key=lambda s: s[2])
@@ -538,7 +536,7 @@ def _exactly_verified(fam: _Family, exact: Parameterisation, z_best: np.ndarray,
         tried.append(z)
         num, den = exact.admittance(z)          # the network's own polynomial arithmetic
         Y = fam.target.response(z[None, :], fam.fr.omega)[0]
-        ev = evaluate_admittance(num, den, Y, fam.grid, fam.fr, "Jf", rule=fam.rule)
+        ev = evaluate_admittance(num, den, Y, fam.problem, criterion="Jf")
         if ev.stable and math.isfinite(ev.J):
             return (z, num, den, ev), rejected
         rejected.append({"params": fam.target.params(z), "J": float(ev.J),

@@ -49,7 +49,8 @@ def method_path(method: str) -> str:
 
 
 def optimize_sqp(subject: Network | str, grid: ModelGrid, fr: FrequencyResponseSet, *,
-                 criterion: str, seed: int, n_starts: int, max_iter: int) -> dict[str, Any]:
+                 criterion: str, seed: int, n_starts: int, max_iter: int,
+                 problem: Any = None) -> dict[str, Any]:
     """Multi-start SQP of the element values under the stability constraint
     (:func:`synth.design.sqp.optimize_network`: the hand start, then ``n_starts`` random
     starts from ``seed``).
@@ -57,10 +58,12 @@ def optimize_sqp(subject: Network | str, grid: ModelGrid, fr: FrequencyResponseS
     ``subject`` is a network, or a design-target name such as ``"SC-5"`` (the PR
     biquadratic, parameterised naturally).  No stable start is reported as
     ``stable=False`` rather than raised, so the search records it and moves on.
+    ``problem``: the worker's DesignProblem of the plant, if held (else built).
     """
     from synth.design.sqp import optimize_network
 
-    result = optimize_network(subject, grid, fr, criterion=criterion, n_random=n_starts,
+    plant = problem if problem is not None else grid
+    result = optimize_network(subject, plant, fr, criterion=criterion, n_random=n_starts,
                               seed=seed, max_iter=max_iter, raise_if_infeasible=False)
     return outcome_from_result(result.to_dict(), method="sqp")
 
@@ -84,7 +87,8 @@ def outcome_from_result(d: dict[str, Any], method: str) -> dict[str, Any]:
 
 
 def optimize_sc5(subject: str, grid: ModelGrid, fr: FrequencyResponseSet, *, criterion: str,
-                 seed: int, n_starts: int, max_iter: int) -> dict[str, Any]:
+                 seed: int, n_starts: int, max_iter: int, problem: Any = None
+                 ) -> dict[str, Any]:
     """SC-5 (every PR biquadratic): SQP, and for J_f the convex method warm-started from it.
 
     The convex method starts from the SQP result (besides its own starts) and never
@@ -94,14 +98,15 @@ def optimize_sc5(subject: str, grid: ModelGrid, fr: FrequencyResponseSet, *, cri
     """
     if subject != "SC-5":
         raise SynthError(f"optimize_sc5 optimises SC-5, not {subject!r}")
+    plant = problem if problem is not None else grid
     sqp = optimize_sqp("SC-5", grid, fr, criterion=criterion, seed=seed, n_starts=n_starts,
-                       max_iter=max_iter)
+                       max_iter=max_iter, problem=problem)
     candidates: dict[str, Any] = {"sqp": sqp["J"] if sqp["stable"] else None, "convex": None}
     best = sqp
     if criterion == "Jf":
         warm = {**sqp, "elapsed_s": sqp["timing"].get("elapsed_s")}
         try:
-            convex = _convex(grid, fr, network="SC-5", sqp=warm)
+            convex = _convex(plant, fr, network="SC-5", sqp=warm)
         except SynthError as exc:                      # no stabilising start, solver failure
             candidates["convex"] = f"failed: {exc}"
         else:
@@ -112,7 +117,8 @@ def optimize_sc5(subject: str, grid: ModelGrid, fr: FrequencyResponseSet, *, cri
 
 
 def optimize_order(subject: str, grid: ModelGrid, fr: FrequencyResponseSet, *, criterion: str,
-                   seed: int, n_starts: int, max_iter: int) -> dict[str, Any]:
+                   seed: int, n_starts: int, max_iter: int, problem: Any = None
+                   ) -> dict[str, Any]:
     """The order-n curve up to ``subject`` "order:N": :func:`synth.design.convex.order_best`
     (the project's one answer per degree, also what ``synth bound --order N`` prints).
 
@@ -127,7 +133,7 @@ def optimize_order(subject: str, grid: ModelGrid, fr: FrequencyResponseSet, *, c
     order = order_of(subject)
     if criterion != "Jf":
         raise SynthError("the order-n curve is computed for J_f only (convex method)")
-    curve = order_best(grid, fr, order)
+    curve = order_best(problem if problem is not None else grid, fr, order)
     points = [_order_point(p) | {"chain_variant": p["chain_variant"]} for p in curve.points]
     top = points[-1]
     timing = {"time_s": curve.time_s,

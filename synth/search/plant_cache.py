@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from synth.design.problem import DesignProblem
 from synth.errors import SynthError
 from synth.lti import FrequencyResponseSet, ModelGrid, version_key
 
@@ -110,6 +111,14 @@ def load_plant_cache(path: str | Path) -> tuple[ModelGrid, FrequencyResponseSet]
 def cached_plant(path: str) -> tuple[ModelGrid, FrequencyResponseSet]:
     """:func:`load_plant_cache`, once per process and path (what workers call)."""
     return load_plant_cache(path)
+
+
+@functools.lru_cache(maxsize=4)
+def cached_problem(path: str) -> DesignProblem:
+    """The :class:`~synth.design.problem.DesignProblem` of a plant cache, once per process
+    and path: its steering loop and the stability rule's bounds are built once per worker,
+    not once per task."""
+    return DesignProblem(*cached_plant(path))
 
 
 def _safe(text: str) -> str:

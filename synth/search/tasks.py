@@ -12,12 +12,16 @@ signature of :func:`synth.search.methods.optimize_sqp`::
     fn(network, grid, fr, *, criterion, seed, n_starts, max_iter) -> Mapping
         # keys: "J" (float), "params" ({element name: value}), "stable" (bool),
         #       optional "worst" (dict) and anything else (kept in ``detail``)
+
+An optimiser that also takes a ``problem`` keyword is given the worker's
+:class:`~synth.design.problem.DesignProblem` of the plant (built once per process).
 """
 
 from __future__ import annotations
 
 import hashlib
 import importlib
+import inspect
 import math
 import time
 from dataclasses import dataclass, field
@@ -27,7 +31,7 @@ import numpy as np
 
 from synth.errors import SynthError
 from synth.networks import parse
-from synth.search.plant_cache import cached_plant
+from synth.search.plant_cache import cached_plant, cached_problem
 from synth.search.store import ResultRecord
 
 Optimizer = Callable[..., Mapping[str, Any]]
@@ -111,6 +115,8 @@ def run_task(task: Task, config: TaskConfig) -> ResultRecord:
     extra = dict(config.extra)
     if task.warm:
         extra["warm_starts"] = [(key, dict(values)) for key, values in task.warm]
+    if "problem" in inspect.signature(optimize).parameters:
+        extra["problem"] = cached_problem(config.plant_path)
     try:
         outcome = optimize(task.target or network, grid, fr, criterion=config.criterion,
                            seed=task.seed, n_starts=config.n_starts, max_iter=config.max_iter,

@@ -9,6 +9,7 @@ from synth.design.epigraph import EpigraphProblem
 from synth.design.sqp import optimize_network
 from synth.errors import InfeasibleError, ParameterError
 from synth.networks import parse
+from synth.design.problem import DesignProblem
 
 
 def test_sc1_jt_matches_scan(grid, fr):
@@ -64,7 +65,7 @@ def test_deterministic_for_fixed_seed(grid, fr):
 
 def test_eigenvalue_gradients_match_finite_differences(grid, fr):
     target = design_target("SC-4")
-    problem = EpigraphProblem(target, grid, fr, "Jt", 16.0, "wheelbase")
+    problem = EpigraphProblem(target, DesignProblem(grid, fr), "Jt")
     z = target.z_from({"c1": 10.0, "c2": 3.3, "k": 416.0, "b": 0.667})
     analytic = problem.jt_jac(z, 30.0)[:, :-1]
     base = problem.jt_margins(z, 30.0)

@@ -9,6 +9,7 @@ from synth.design.closed_loop import closed_loop_hessenberg, hessenberg_eigenval
 from synth.design.criteria import evaluate_network
 from synth.design.parameterisation import _drop_negligible_leading, design_target
 from synth.networks import parse
+from synth.design.problem import DesignProblem
 
 
 def test_subset_of_models_is_the_same_rows(padded_grid):
@@ -31,8 +32,8 @@ def test_active_trims_reach_the_full_problems_optimum(grid, fr, net, monkeypatch
     assert fast.stable and full.stable
     assert fast.J == pytest.approx(full.J, rel=1e-5)
     target = design_target(net)
-    res = epigraph.evaluate_point(target, target.z_from(fast.params), grid, fr, "Jf", sqp.GAMMA,
-                        "wheelbase")
+    res = epigraph.evaluate_point(target, target.z_from(fast.params), DesignProblem(grid, fr),
+                                  "Jf")
     assert res.stable and res.J == pytest.approx(fast.J, rel=1e-12)
     assert "active trims" in fast.starts[0].message
 
@@ -41,7 +42,7 @@ def test_violated_trims_are_added(grid, fr):
     """Starting from a J_f set that misses the worst trim, the loop must add it: the
     result's J is the maximum over every trim (checked independently)."""
     target = design_target("SC-3")
-    problem = epigraph.EpigraphProblem(target, grid, fr, "Jf", sqp.GAMMA, "wheelbase")
+    problem = epigraph.EpigraphProblem(target, DesignProblem(grid, fr), "Jf")
     z0 = target.z_from({"b": 0.3, "k": 900.0, "c": 12.0})
     problem.t0 = float(problem.jf_all(z0).max())
     problem.enforce_stability = False
@@ -54,7 +55,7 @@ def test_violated_trims_are_added(grid, fr):
 
 def test_restart_polish_never_worse(grid, fr):
     target = design_target("SC-2")
-    problem = epigraph.EpigraphProblem(target, grid, fr, "Jf", sqp.GAMMA, "wheelbase")
+    problem = epigraph.EpigraphProblem(target, DesignProblem(grid, fr), "Jf")
     z = target.z_from({"k": 300.0, "c": 8.0, "b": 0.2})
     final, ok = epigraph.verify(problem, z)
     assert ok
@@ -81,7 +82,7 @@ def test_sc5_screening_is_reported_and_exact(grid, fr):
 def test_screening_survives_a_pole_on_a_design_frequency(grid, fr):
     """p(k,b)'s generic start resonates at √(k/b) = 10^1.5 rad/s, a design frequency: the
     screening grid contains it and must skip it, not fail."""
-    out = sqp._screen_network("s(c,p(k,b))", grid, fr, sqp.GAMMA, "wheelbase", [])
+    out = sqp._screen_network("s(c,p(k,b))", DesignProblem(grid, fr), [])
     assert out["vectors"] == sqp.SCREEN_POINTS_3 ** 3
 
 

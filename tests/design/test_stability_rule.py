@@ -25,6 +25,7 @@ from synth.design.stability import (
 )
 from synth.errors import ParameterError
 from synth.networks import parse
+from synth.design.problem import DesignProblem
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "loophole_designs.json"
 
@@ -182,7 +183,7 @@ def test_sqp_convex_and_criteria_agree_on_admissibility(shipped):
         den = np.concatenate([np.zeros(3 - len(den)), den])
         criteria = evaluate_admittance(num, den, None, sub, None, "stability").stable
         z = target.z_from_coefficients(num, den)
-        sqp_problem = EpigraphProblem(target, sub, None, "Jt", 16.0, "wheelbase")
+        sqp_problem = EpigraphProblem(target, DesignProblem(sub), "Jt")
         sqp = bool(np.all(sqp_problem.stability_margins(z) + OPTIMISER_SLACK >= 0))
         lead = max(np.abs(num).max(), np.abs(den).max())
         n, d = _scale(num / lead, prob.omega_s), _scale(den / lead, prob.omega_s)

@@ -35,9 +35,10 @@ from synth.design.convex.starts import (
     polish_network_starts, random_pr_starts,
 )
 from synth.design.criteria import (
-    GAMMA, evaluate_admittance, jf_from_response, normalise_criterion, stability,
+    evaluate_admittance, jf_from_response, normalise_criterion, stability,
 )
-from synth.design.stability import DEFAULT_RULE, StabilityRule
+from synth.design.problem import as_problem
+from synth.design.stability import StabilityRule
 from synth.errors import InfeasibleError, ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.pr import is_positive_real
@@ -132,9 +133,9 @@ class DamperScan:
     c_range: tuple[float, float]
 
 
-def damper_scan(grid: ModelGrid, fr: FrequencyResponseSet, gamma: float = GAMMA,
-                road: str = "wheelbase", count: int = 61,
-                rule: StabilityRule = DEFAULT_RULE) -> DamperScan:
+def damper_scan(grid: ModelGrid, fr: FrequencyResponseSet, gamma: float | None = None,
+                road: str | None = None, count: int = 61,
+                rule: StabilityRule | None = None) -> DamperScan:
     """The best stabilising pure damper on a log scan, refined once (never raises).
 
     The scan spans 10⁻² … 10² times c₀ = 1/median|jωG| over the design band (a damper of
@@ -142,23 +143,25 @@ def damper_scan(grid: ModelGrid, fr: FrequencyResponseSet, gamma: float = GAMMA,
     in one batched call; eigenvalues are computed in increasing J_f until the first
     stable damper, which is therefore the best stabilising one on the scan.
     """
+    design = as_problem(grid, fr, gamma, road, rule)
+    fr = design.fr
     c0 = 1.0 / float(np.median(np.abs(1j * fr.omega[None, :] * fr.G)))
     grid_c = c0 * np.geomspace(1e-2, 1e2, count)
     best: tuple[float, float] | None = None
     least = (np.nan, np.inf)           # (c, −margin) of the least unstable damper
     tried = 0
-    screen = StabilityScreen(grid, rule)
+    screen = StabilityScreen(design)
     for _ in range(2):
-        J = np.atleast_1d(jf_from_response(grid_c[:, None] * np.ones(fr.omega.size), fr,
-                                           gamma, road).J)
+        J = np.atleast_1d(jf_from_response(grid_c[:, None] * np.ones(fr.omega.size),
+                                           design).J)
         found = None
         for i in np.argsort(J, kind="stable"):
             tried += 1
             st = None
             if screen.small is not None:      # the cheap check on the sentinel trims first
-                st = stability(screen.small, [grid_c[i]], [1.0], rule)
+                st = stability(screen.small, [grid_c[i]], [1.0])
             if st is None or st.stable:
-                st = stability(grid, [grid_c[i]], [1.0], rule)
+                st = stability(design, [grid_c[i]], [1.0])
             if st.stable:
                 found = (float(grid_c[i]), float(J[i]))
                 break
@@ -178,9 +181,9 @@ def damper_scan(grid: ModelGrid, fr: FrequencyResponseSet, gamma: float = GAMMA,
     return DamperScan(best[0], best[1], True, tried, span)
 
 
-def best_damper(grid: ModelGrid, fr: FrequencyResponseSet, gamma: float = GAMMA,
-                road: str = "wheelbase", count: int = 61,
-                rule: StabilityRule = DEFAULT_RULE) -> tuple[float, float]:
+def best_damper(grid: ModelGrid, fr: FrequencyResponseSet, gamma: float | None = None,
+                road: str | None = None, count: int = 61,
+                rule: StabilityRule | None = None) -> tuple[float, float]:
     """(c, J_f) of the best stabilising pure damper (see :func:`damper_scan`).
 
     Raises InfeasibleError if no scanned damper stabilises the grid.
@@ -196,10 +199,10 @@ def best_damper(grid: ModelGrid, fr: FrequencyResponseSet, gamma: float = GAMMA,
 def optimize_convex(network: Any = None, grid: ModelGrid | None = None,
                     fr: FrequencyResponseSet | None = None, criterion: str = "Jf", *,
                     order: int | None = None, starts: Sequence[Any] = (),
-                    gamma: float = GAMMA, road: str = "wheelbase",
+                    gamma: float | None = None, road: str | None = None,
                     restarts: int | None = None, settings: ConvexSettings | None = None,
                     sqp: Any = "auto", seed: int = 0,
-                    rule: StabilityRule = DEFAULT_RULE) -> ConvexResult:
+                    rule: StabilityRule | None = None) -> ConvexResult:
     """Minimise J_f over a family of PR admittances by iterative convex approximation.
 
     ``network``: "SC-2", "SC-3", "SC-4" (fixed structure), "SC-5" (all PR biquadratics),
@@ -240,8 +243,13 @@ def optimize_convex(network: Any = None, grid: ModelGrid | None = None,
     result.  Raises InfeasibleError naming what was tried when no start stabilises.
     Only ``criterion="Jf"`` is convex here.
     """
-    if grid is None or fr is None:
+    if grid is None:
         raise ParameterError("optimize_convex needs the model grid and its frequency responses")
+    design = as_problem(grid, fr, gamma, road, rule)
+    if design.fr is None:
+        raise ParameterError("optimize_convex needs the model grid and its frequency responses")
+    # the design problem stands for the grid below: its loop and bounds are built once
+    grid, fr, gamma, road, rule = design, design.fr, design.gamma, design.road, design.rule
     if normalise_criterion(criterion) != "Jf":
         raise ParameterError("the convex method minimises J_f only; J_t stays with "
                              "--method sqp (see synth.design.convex.bound, 'J_t')")
@@ -267,7 +275,7 @@ def optimize_convex(network: Any = None, grid: ModelGrid | None = None,
 
 
 def sqp_warm_start(family: Family, grid: ModelGrid, fr: FrequencyResponseSet, sqp: Any,
-                   gamma: float, road: str, rule: StabilityRule = DEFAULT_RULE
+                   gamma: float, road: str, rule: StabilityRule | None = None
                    ) -> tuple[dict | None, list]:
     """({"J", "time_s", "stable", "source"}, [(num, den)]) of the SQP warm start.
 
@@ -496,7 +504,7 @@ def _chain(first: ConvexRun, second: ConvexRun) -> ConvexRun:
 
 def verified_result(family: Family, grid: ModelGrid, fr: FrequencyResponseSet, run: ConvexRun,
                     gamma: float, road: str, log: list[dict], elapsed: float,
-                    rule: StabilityRule = DEFAULT_RULE) -> ConvexResult:
+                    rule: StabilityRule | None = None) -> ConvexResult:
     """Re-evaluate ``run`` with the criteria module and the exact PR test; fail loudly.
 
     The internal J_f (the constraint functions of the steps) and the criteria module's

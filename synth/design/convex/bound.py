@@ -63,7 +63,7 @@ import numpy as np
 
 from synth.design.convex.families import pr_family
 from synth.design.convex.iterative import ConvexSettings, problem_for
-from synth.design.criteria import GAMMA
+from synth.design.problem import as_problem
 from synth.errors import InfeasibleError, ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid
 
@@ -106,7 +106,7 @@ def pad_with_factor(num: np.ndarray, den: np.ndarray, root: float
 
 
 def order_bound(grid: ModelGrid, fr: FrequencyResponseSet, orders: Iterable[int] = range(1, 7),
-                gamma: float = GAMMA, road: str = "wheelbase",
+                gamma: float | None = None, road: str | None = None,
                 settings: ConvexSettings | None = None, restarts: int = 3,
                 starts: Sequence[Any] = (), saturation_tol: float = 1e-3,
                 sqp: Any = "auto", network_optima: Sequence[str] = ("SC-2", "SC-3", "SC-4"),
@@ -148,6 +148,8 @@ def order_bound(grid: ModelGrid, fr: FrequencyResponseSet, orders: Iterable[int]
     wanted = sorted(set(int(n) for n in orders))
     if not wanted or wanted[0] < 1:
         raise InfeasibleError("orders must be positive integers")
+    grid = as_problem(grid, fr, gamma, road)    # the loop and bounds built once for all orders
+    fr, gamma, road = grid.fr, grid.gamma, grid.road
     t0 = time.perf_counter()
     scan = damper_scan(grid, fr, gamma, road)
     omega_s = float(np.sqrt(fr.omega.min() * fr.omega.max()))
@@ -198,7 +200,7 @@ def order_bound(grid: ModelGrid, fr: FrequencyResponseSet, orders: Iterable[int]
 
 def order_chain(grid: ModelGrid, fr: FrequencyResponseSet, order: int, *,
                 full: bool = False, settings: ConvexSettings | None = None, seed: int = 0,
-                gamma: float = GAMMA, road: str = "wheelbase") -> OrderCurve:
+                gamma: float | None = None, road: str | None = None) -> OrderCurve:
     """The order-n chain: the best J_f found for every degree n = 1 … ``order``.
 
     ``full`` False (default): the settings of ``synth bound --order N`` without
@@ -237,8 +239,8 @@ BEST_SEED = 0
 
 
 def order_best(grid: ModelGrid, fr: FrequencyResponseSet, order: int, *,
-               settings: ConvexSettings | None = None, gamma: float = GAMMA,
-               road: str = "wheelbase") -> OrderCurve:
+               settings: ConvexSettings | None = None, gamma: float | None = None,
+               road: str | None = None) -> OrderCurve:
     """The project's one answer for "the best J_f of a PR admittance of degree ≤ n",
     n = 1 … ``order``: the better verified design of two chains of degrees per degree.
 
@@ -256,6 +258,8 @@ def order_best(grid: ModelGrid, fr: FrequencyResponseSet, order: int, *,
         raise ParameterError(f"order must be an integer in 1 … 12, got {order!r}")
     # no wall-clock limit by default: the answer must not depend on the machine's load
     settings = settings or ConvexSettings(time_limit=math.inf)
+    grid = as_problem(grid, fr, gamma, road)      # one design problem for both chains
+    fr, gamma, road = grid.fr, grid.gamma, grid.road
     direct = order_chain(grid, fr, int(order), settings=settings, seed=BEST_SEED,
                          gamma=gamma, road=road)
     balanced = order_bound(grid, fr, range(1, int(order) + 1), gamma=gamma, road=road,

@@ -80,8 +80,9 @@ import numpy as np
 from synth.design.convex.families import Family
 from synth.design.convex.sos import even_part_matrix, nonnegative_polynomial_constraints
 from synth.design.convex.starts import StabilityScreen
-from synth.design.criteria import GAMMA, ROADS, check_compatible, stability
-from synth.design.stability import DEFAULT_RULE, StabilityRule, slow_bounds
+from synth.design.criteria import stability
+from synth.design.problem import DesignProblem, as_problem
+from synth.design.stability import DEFAULT_RULE, StabilityRule
 from synth.errors import InfeasibleError, ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.pr import is_positive_real
@@ -228,15 +229,16 @@ class Problem:
 
 
 def problem_for(grid: ModelGrid, fr: FrequencyResponseSet, family: Family,
-                gamma: float = GAMMA, road: str = "wheelbase",
+                gamma: float | None = None, road: str | None = None,
                 settings: "ConvexSettings | None" = None,
-                rule: StabilityRule = DEFAULT_RULE) -> Problem:
+                rule: StabilityRule | None = None) -> Problem:
     """Samples for runs on one plant: design pairs of ``fr``; stability pairs of ``grid``
     on the imaginary axis and, for clause (b), on each model's line Re s = β_m."""
     settings = settings or ConvexSettings()
-    if road not in ROADS:
-        raise ParameterError(f"road must be one of {ROADS}, got {road!r}")
-    check_compatible(grid, fr)
+    design = as_problem(grid, fr, gamma, road, rule)
+    grid, fr, gamma, road, rule = design.grid, design.fr, design.gamma, design.road, design.rule
+    if fr is None:
+        raise ParameterError("the convex method needs the plant's frequency-response cache")
     P = fr.P11 if road == "wheelbase" else fr.P11_front
     omega_s = float(np.sqrt(fr.omega.min() * fr.omega.max()))
     m = family.size
@@ -250,19 +252,19 @@ def problem_for(grid: ModelGrid, fr: FrequencyResponseSet, family: Family,
     om = np.unique(np.concatenate([np.geomspace(lo, hi, int(count)), fr.omega]))
     Gs = grid.frequency_response(om, output=0)[..., 0]
     axis = samples(Gs, om, np.ones(Gs.shape))
-    stab = _with_slow_lines(axis, grid, omega_s, m, settings, rule)
+    stab = _with_slow_lines(axis, design, omega_s, m, settings)
     return Problem(perf=samples(fr.G, fr.omega, np.maximum(np.abs(P), gamma)),
-                   stab=stab, omega_s=omega_s, size=m, screen=StabilityScreen(grid, rule),
+                   stab=stab, omega_s=omega_s, size=m, screen=StabilityScreen(design),
                    hurwitz_V=axis.V, rule=rule)
 
 
-def _with_slow_lines(axis: Samples, grid: ModelGrid, omega_s: float, m: int,
-                     settings: "ConvexSettings", rule: StabilityRule) -> Samples:
+def _with_slow_lines(axis: Samples, design: DesignProblem, omega_s: float, m: int,
+                     settings: "ConvexSettings") -> Samples:
     """The axis samples joined by clause (b)'s: s = β_m + jω on each model's own line,
     β_m = max(0, ρ_nom) + τ (see the module docstring, "Stability")."""
     lo, hi, count = settings.slow_band
     om = np.concatenate([[0.0], np.geomspace(lo, hi, int(count))])
-    beta = slow_bounds(grid, rule)
+    grid, beta = design.grid, design.slow_bound
     pts = beta[:, None] + 1j * om[None, :]                          # (models, freq)
     H = pts * grid.response_at(pts, output=0)[..., 0]
     V = (pts / omega_s)[..., None] ** np.arange(m - 1, -1, -1)        # (models, freq, m)
@@ -573,9 +575,9 @@ def _hurwitz_rows(model: StepModel, lin: Linearisation) -> np.ndarray:
 
 # ---------------------------------------------------------------------------- the run
 def run_convex(grid: ModelGrid, fr: FrequencyResponseSet, family: Family,
-               start: tuple[np.ndarray, np.ndarray], gamma: float = GAMMA,
-               road: str = "wheelbase", settings: ConvexSettings | None = None,
-               problem: Problem | None = None, rule: StabilityRule = DEFAULT_RULE) -> ConvexRun:
+               start: tuple[np.ndarray, np.ndarray], gamma: float | None = None,
+               road: str | None = None, settings: ConvexSettings | None = None,
+               problem: Problem | None = None, rule: StabilityRule | None = None) -> ConvexRun:
     """Convex steps from ``start`` = (num, den) (physical, highest power first).
 
     The start must be PR, in the family and stabilising (else :class:`InfeasibleError`);
@@ -695,13 +697,13 @@ def _admissible(grid: ModelGrid, prob: Problem, n: np.ndarray, d: np.ndarray
     pr = is_positive_real(num, den)
     if not pr.positive_real:
         return False, f"not positive-real ({pr.reason})"
-    screen = prob.screen if prob.screen is not None and prob.screen.grid is grid else None
+    screen = prob.screen                    # built on the problem's own design problem
     st = None
     if screen is not None and screen.small is not None:
         screen.pre += 1
-        st = stability(screen.small, num, den, prob.rule)
+        st = stability(screen.small, num, den)
     if st is None or st.stable:
-        st = stability(grid, num, den, prob.rule)
+        st = stability(screen.problem if screen is not None else grid, num, den, prob.rule)
         if screen is not None:
             screen.full += 1
             if not st.stable:

@@ -38,8 +38,9 @@ from typing import Sequence
 
 import numpy as np
 
-from synth.design.criteria import GAMMA, jf_from_response, stability
-from synth.design.stability import DEFAULT_RULE, StabilityRule
+from synth.design.criteria import jf_from_response, stability
+from synth.design.problem import as_problem
+from synth.design.stability import StabilityRule
 from synth.errors import ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.pr import is_positive_real
@@ -233,11 +234,13 @@ class StabilityScreen:
     admit an unstable design.  ``full`` and ``pre`` count the checks.
     """
 
-    def __init__(self, grid: ModelGrid, rule: StabilityRule = DEFAULT_RULE, sentinels: int = 40):
-        self.grid, self.rule = grid, rule
+    def __init__(self, grid, rule: StabilityRule | None = None, sentinels: int = 40):
+        # a DesignProblem: the sentinels' sub-problem keeps the full grid's slow bounds
+        self.problem = as_problem(grid, rule=rule)
+        self.grid, self.rule = self.problem.grid, self.problem.rule
         idx = np.unique(np.round(np.linspace(0, len(grid) - 1, min(sentinels, len(grid)))))
         self.index = idx.astype(int)
-        self.small = grid.subset(self.index) if idx.size < len(grid) else None
+        self.small = self.problem.subset(self.index) if idx.size < len(grid) else None
         self.full = self.pre = 0
 
     @property
@@ -249,26 +252,26 @@ class StabilityScreen:
         """Make trim ``model`` a sentinel (one that an unstable design failed on)."""
         if self.small is not None and model not in self.index:
             self.index = np.append(self.index, int(model))
-            self.small = self.grid.subset(self.index)
+            self.small = self.problem.subset(self.index)
 
     def full_check(self, num: np.ndarray, den: np.ndarray):
         """Stability on the whole grid (a :class:`~synth.design.criteria.StabilityResult`)."""
         self.full += 1
-        return stability(self.grid, num, den, self.rule)
+        return stability(self.problem, num, den)
 
     def stable(self, num: np.ndarray, den: np.ndarray) -> bool:
         if self.small is not None:
             self.pre += 1
-            if not stability(self.small, num, den, self.rule).stable:
+            if not stability(self.small, num, den).stable:
                 return False
         self.full += 1
-        return stability(self.grid, num, den, self.rule).stable
+        return stability(self.problem, num, den).stable
 
 
 def pick_starts(grid: ModelGrid, fr: FrequencyResponseSet, candidates: Sequence[Start],
-                count: int, gamma: float = GAMMA, road: str = "wheelbase",
+                count: int, gamma: float | None = None, road: str | None = None,
                 tries: int = 12, exhaustive: bool = False,
-                rule: StabilityRule = DEFAULT_RULE) -> tuple[list[Start], dict]:
+                rule: StabilityRule | None = None) -> tuple[list[Start], dict]:
     """Up to ``count`` admissible (PR, stabilising) starts, one per group, best groups first.
 
     Returns (starts, log) with ``log`` = {"candidates", "groups", "checked", "admissible"}
@@ -282,12 +285,13 @@ def pick_starts(grid: ModelGrid, fr: FrequencyResponseSet, candidates: Sequence[
     log = {"candidates": len(candidates), "groups": 0, "checked": 0, "admissible": 0}
     if not candidates or count <= 0:
         return [], log
+    design = as_problem(grid, fr, gamma, road, rule)
     sj = 1j * fr.omega
     Y = np.array([np.polyval(c.num, sj) / np.polyval(c.den, sj) for c in candidates])
     finite = np.all(np.isfinite(Y), axis=1)
     J = np.full(len(candidates), np.inf)
     if finite.any():
-        J[finite] = np.atleast_1d(jf_from_response(Y[finite], fr, gamma, road).J)
+        J[finite] = np.atleast_1d(jf_from_response(Y[finite], design).J)
     groups: dict[str, list[int]] = {}
     for i in np.argsort(J, kind="stable"):
         if np.isfinite(J[i]):
@@ -295,7 +299,7 @@ def pick_starts(grid: ModelGrid, fr: FrequencyResponseSet, candidates: Sequence[
     log["groups"] = len(groups)
     chosen: list[Start] = []
     done: set[str] = set()
-    screen = StabilityScreen(grid, rule)
+    screen = StabilityScreen(design)
 
     def admissible(i: int) -> bool:
         c = candidates[i]
@@ -329,10 +333,10 @@ def pick_starts(grid: ModelGrid, fr: FrequencyResponseSet, candidates: Sequence[
 
 def polish_network_starts(grid: ModelGrid, fr: FrequencyResponseSet,
                           candidates: Sequence[Start], count: int, degree: int,
-                          omega_s: float, gamma: float = GAMMA, road: str = "wheelbase",
+                          omega_s: float, gamma: float | None = None, road: str | None = None,
                           networks: int = 6, iterations: int = 30, first_step: float = 4.0,
                           min_step: float = 1.03, tries: int = 2, rounds: int = 4,
-                          rule: StabilityRule = DEFAULT_RULE
+                          rule: StabilityRule | None = None
                           ) -> tuple[list[Start], dict]:
     """Up to ``count`` stabilising optima of small networks' element values, best first.
 
@@ -367,7 +371,8 @@ def polish_network_starts(grid: ModelGrid, fr: FrequencyResponseSet,
     if not with_values or count <= 0:
         return [], log
     nets = {c.network: parse(c.network) for c in with_values}
-    screen = StabilityScreen(grid, rule)
+    design = as_problem(grid, fr, gamma, road, rule)
+    screen = StabilityScreen(design)
 
     def batched_J(pairs: list[tuple[str, np.ndarray]]) -> np.ndarray:
         log["evaluations"] += len(pairs)
@@ -376,7 +381,7 @@ def polish_network_starts(grid: ModelGrid, fr: FrequencyResponseSet,
         ok = np.all(np.isfinite(Y), axis=1)
         J = np.full(len(pairs), np.inf)
         if ok.any():
-            J[ok] = np.atleast_1d(jf_from_response(Y[ok], fr, gamma, road).J)
+            J[ok] = np.atleast_1d(jf_from_response(Y[ok], design).J)
         return J
 
     def sentinel_stable(name: str, x: np.ndarray) -> bool:
@@ -384,7 +389,7 @@ def polish_network_starts(grid: ModelGrid, fr: FrequencyResponseSet,
         if screen.small is None:
             return screen.stable(num, den)
         screen.pre += 1
-        return bool(stability(screen.small, num, den, screen.rule).stable)
+        return bool(stability(screen.small, num, den).stable)
 
     coarse = batched_J([(c.network, np.log(c.values)) for c in with_values])
     members: dict[str, list[int]] = {}

@@ -69,7 +69,7 @@ def run(ctx: PaperContext) -> str:
              "report call the same implementation (`synth.design.stability`).\n"]
     rows, verdicts = [], {}
     for name, (num, den) in designs_to_judge(ctx).items():
-        v = stability(ctx.grid, num, den, rule)
+        v = stability(ctx.problem, num, den, rule)
         proposed = not name.endswith(HAND_SUFFIX)
         verdicts[name] = {**v.to_dict(), "proposed": proposed}
         rows.append([name, "yes" if v.admissible else "NO", v.clause, v.margin, v.roll_deg,

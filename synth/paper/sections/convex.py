@@ -54,7 +54,7 @@ def fixed_structure(ctx: PaperContext, numbers: dict) -> str:
     for name in FIXED:
         sqp = sqp_result(ctx, name)
         try:
-            res = optimize_convex(name, ctx.grid, ctx.fr, "Jf", sqp=sqp, seed=ctx.settings.seed)
+            res = optimize_convex(name, ctx.problem, ctx.fr, "Jf", sqp=sqp, seed=ctx.settings.seed)
         except SynthError as exc:
             numbers[name] = {"error": str(exc)}
             rows.append([name, None, sqp["J"] if sqp else None, None, None])
@@ -102,7 +102,7 @@ def recheck_curve(ctx: PaperContext, points: list[dict]) -> dict:
     for p in points:
         num, den = np.asarray(p["numerator"], float), np.asarray(p["denominator"], float)
         pr += bool(is_positive_real(num, den).positive_real)
-        ev = evaluate_admittance(num, den, None, ctx.grid, ctx.fr, "Jf")
+        ev = evaluate_admittance(num, den, None, ctx.problem, ctx.fr, "Jf")
         stable += bool(ev.stable)
         rel.append(abs(ev.J - p["J"]) / abs(p["J"]))
     return {"points": len(points), "positive_real": pr, "stable": stable,
@@ -125,7 +125,7 @@ def run(ctx: PaperContext) -> str:
     parts = [fixed_structure(ctx, numbers.setdefault("fixed_structure", {}))]
     sqp_sc5 = sqp_result(ctx, "SC-5")
     try:
-        res = optimize_convex("SC-5", ctx.grid, ctx.fr, "Jf", sqp=sqp_sc5,
+        res = optimize_convex("SC-5", ctx.problem, ctx.fr, "Jf", sqp=sqp_sc5,
                               restarts=ctx.settings.convex_restarts)
         numbers["sc5"] = {"J": res.J, "worst": res.worst, "numerator": res.numerator,
                           "denominator": res.denominator, "time_s": res.time_s,
@@ -145,7 +145,7 @@ def run(ctx: PaperContext) -> str:
     try:
         # the project's one answer per degree: what synth bound --order N and the
         # search's order references print (synth.design.convex.order_best)
-        curve = order_best(ctx.grid, ctx.fr, max(ctx.settings.orders))
+        curve = order_best(ctx.problem, ctx.fr, max(ctx.settings.orders))
         points = [{"order": p["order"], "J": p["J"], "worst": p["worst"],
                    "numerator": p["numerator"], "denominator": p["denominator"],
                    "chain_variant": p["chain_variant"]}

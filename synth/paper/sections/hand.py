@@ -29,8 +29,8 @@ def hand_designs() -> dict[str, dict[str, float]]:
 def evaluate(ctx: PaperContext, name: str, values: dict[str, float]) -> dict:
     """J_t, J_f and stability of a named network with ``values`` on the plant."""
     net = named_network(name)
-    jt = evaluate_network(net, values, ctx.grid, None, "Jt")
-    jf = evaluate_network(net, values, ctx.grid, ctx.fr, "Jf")
+    jt = evaluate_network(net, values, ctx.problem, None, "Jt")
+    jf = evaluate_network(net, values, ctx.problem, ctx.fr, "Jf")
     st = jf.stability
     return {"J_t": jt.J, "J_t_worst": jt.worst, "J_f": jf.J, "J_f_worst": jf.worst,
             "J_f_term": jf.detail.get("term"), "stable": st.stable,

@@ -84,7 +84,7 @@ def _rows_table(rows: list[dict], criterion: str) -> Table:
 
 def run(ctx: PaperContext) -> str:
     s = ctx.settings
-    rows = study_tables(ctx.grid, ctx.fr, n_random=s.sqp_random_starts, seed=s.seed,
+    rows = study_tables(ctx.problem, ctx.fr, n_random=s.sqp_random_starts, seed=s.seed,
                         max_iter=s.sqp_max_iter)
     numbers: dict = {"rows": rows, "networks": {}}
     for r in rows:

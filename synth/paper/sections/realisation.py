@@ -111,7 +111,7 @@ def plant_effect(ctx: PaperContext, r, num, den) -> dict:
     out = {}
     for label, (n, d) in (("original", (num, den)), ("realised", r.target)):
         res = evaluate_admittance(np.asarray(n, float), np.asarray(d, float), None,
-                                  ctx.grid, ctx.fr, "Jf")
+                                  ctx.problem, ctx.fr, "Jf")
         out[label] = {"Jf": float(res.J), "stable": bool(res.stable)}
     out["Jf_relative_change"] = (abs(out["realised"]["Jf"] - out["original"]["Jf"])
                                  / abs(out["original"]["Jf"]))
