@@ -140,7 +140,7 @@ def test_a_best_design_the_exact_verdict_rejects_gives_way_to_the_next(plant, mo
     real = active_set.evaluate_admittance
     calls = []
 
-    def first_rejected(num, den, Y, g, f, criterion, **kw):
+    def first_rejected(num, den, Y, g, f=None, criterion="Jf", **kw):
         ev = real(num, den, Y, g, f, criterion, **kw)
         calls.append(ev.J)
         return dataclasses.replace(ev, stable=False) if len(calls) == 1 else ev
