@@ -38,3 +38,16 @@ class TrimError(SynthError, RuntimeError):
 
 class ParameterError(SynthError, ValueError):
     """A parameter set or parameter vector is invalid (the offending field is named)."""
+
+
+class EnvironmentProblem(SynthError, OSError):
+    """The environment, not the input, stops the command: an output path that cannot be
+    written, a store in use by another process, a file that cannot be read.  The command
+    line exits 1 for these (2 for every other :class:`SynthError`)."""
+
+    exit_code = 1
+
+
+def exit_code_of(exc: BaseException) -> int:
+    """The command line's exit status for ``exc``: 2 for bad input, 1 for the environment."""
+    return int(getattr(exc, "exit_code", 2)) if isinstance(exc, SynthError) else 1

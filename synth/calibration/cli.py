@@ -50,7 +50,9 @@ def calibrate_command(args: argparse.Namespace) -> dict:
     from synth.calibration import parameter_set as ps
     from synth.calibration.report import DEFAULT_OUTPUT, build_report, write_report
 
-    output = Path(args.output) if args.output else DEFAULT_OUTPUT
+    from synth.cli._paths import writable_dir
+
+    output = writable_dir(Path(args.output) if args.output else DEFAULT_OUTPUT)
     summary: dict = {}
     if not args.report:
         from synth.calibration.calibrate import calibrated_layout, multistart
@@ -92,7 +94,9 @@ def calibrate_command(args: argparse.Namespace) -> dict:
 def plot_command(args: argparse.Namespace) -> dict | None:
     from synth.calibration.plots import make_plots
 
-    paths = make_plots(args.kind, Path(args.output))
+    from synth.cli._paths import writable_dir
+
+    paths = make_plots(args.kind, writable_dir(args.output))
     if args.json:
         return {"files": [str(p) for p in paths]}
     for p in paths:

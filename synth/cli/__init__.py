@@ -17,7 +17,7 @@ import sys
 from typing import Any, Callable, Sequence
 
 from synth import __version__
-from synth.errors import SynthError
+from synth.errors import SynthError, exit_code_of
 
 Handler = Callable[[argparse.Namespace], Any]
 
@@ -39,6 +39,8 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--version", action="version", version=f"synth {__version__}")
+    parser.add_argument("--debug", action="store_true",
+                        help="show the full traceback of an error (also accepted after COMMAND)")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     for module_info in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
         if module_info.name.startswith("_"):
@@ -76,28 +78,59 @@ def _json_default(obj: Any) -> Any:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run one command; every failure ends in one line on stderr and exit 2 (bad input) or
+    1 (environment, or an internal error), with the traceback only under ``--debug``."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    debug = "--debug" in argv
+    argv = [a for a in argv if a != "--debug"]
     parser = build_parser()
     args = parser.parse_args(argv)
     handler: Handler | None = getattr(args, "handler", None)
     if handler is None:
         parser.print_help()
         return 0
+    as_json = getattr(args, "json", False)
     try:
         result = handler(args)
-    except SynthError as exc:
-        if getattr(args, "json", False):
-            json.dump({"error": type(exc).__name__, "message": str(exc)}, sys.stdout, indent=2)
-            sys.stdout.write("\n")
-        print(f"synth {args.command}: error: {exc}", file=sys.stderr)
-        return 2
+        emit(result, as_json)
+    except BrokenPipeError:  # output piped into head & co.
+        sys.stderr.close()
     except KeyboardInterrupt:
         print(f"synth {args.command}: interrupted", file=sys.stderr)
         return 130
-    try:
-        emit(result, getattr(args, "json", False))
-    except BrokenPipeError:  # output piped into head & co.
-        sys.stderr.close()
+    except Exception as exc:  # noqa: BLE001 - the one place every failure is reported
+        if debug:
+            raise
+        code, message = describe_failure(exc)
+        if as_json:
+            json.dump({"error": type(exc).__name__, "message": message}, sys.stdout, indent=2)
+            sys.stdout.write("\n")
+        print(f"synth {args.command}: error: {message}", file=sys.stderr)
+        return code
     return 0
+
+
+def describe_failure(exc: BaseException) -> tuple[int, str]:
+    """Exit status and one-line message for an exception that reached the command line:
+    :class:`SynthError` 2 (1 for :class:`~synth.errors.EnvironmentProblem`), an OSError or
+    SQLite error 1 (the file named), anything else 1 as an internal error."""
+    import sqlite3
+
+    if isinstance(exc, SynthError):
+        return exit_code_of(exc), str(exc)
+    if isinstance(exc, RecursionError):
+        return 2, "the input is nested too deeply to process; simplify it"
+    if isinstance(exc, MemoryError):
+        return 1, "out of memory; ask for less work (e.g. a smaller --max-elements)"
+    if isinstance(exc, sqlite3.Error):
+        return 1, (f"SQLite: {exc} (the store is damaged or not a synth result store; "
+                   "choose another --store)")
+    if isinstance(exc, OSError):
+        where = f": {exc.filename}" if exc.filename else ""
+        return 1, f"{exc.strerror or exc}{where}; check the path and its permissions"
+    text = str(exc).splitlines()[0] if str(exc) else ""
+    return 1, (f"internal error ({type(exc).__name__}: {text}); "
+               "rerun with --debug for the traceback and report it")
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 from synth.cli import add_json_flag
+from synth.cli._paths import writable_file
 from synth.errors import ParameterError
 from synth.netlist import read_netlist, to_json_netlist, to_spice
 from synth.networks import HAND_DESIGNS, parse_values, resolve_network
@@ -42,6 +43,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> dict | str:
+    if args.output:
+        writable_file(args.output, "-o/--output")
     if args.read:
         network, values = read_netlist(Path(args.read).read_text())
         text = to_spice(network, values, args.name)

@@ -42,8 +42,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def paper_command(args: argparse.Namespace) -> dict | str:
+    from synth.cli._paths import writable_dir
     from synth.paper import build_paper
 
+    writable_dir(args.output, "--output")
     mode = "quick" if args.quick else "tiny" if args.tiny else "full"
     result = build_paper(args.output, mode=mode, plant=args.plant, jobs=args.jobs,
                          progress=not args.no_progress)

@@ -184,8 +184,10 @@ def build_command(args) -> dict:
 
 def export_command(args) -> dict:
     from synth.plant import build_grid, load_parameters
+    from synth.cli._paths import writable_file
     from synth.plant.export import export_grid
 
+    writable_file(args.output, "-o/--output")
     params = load_parameters(args.params, tyre=args.tyre)
     rolls, speeds = _grid_axes(args)
     grid, _ = build_grid(params, rolls, speeds, workers=args.workers)

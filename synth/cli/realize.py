@@ -115,6 +115,12 @@ def plant_check(result, plant: str | None) -> dict:
 
 
 def run(args: argparse.Namespace) -> dict | str:
+    from synth.cli._paths import writable_file
+
+    if args.output:
+        writable_file(args.output, "-o/--output")
+    if args.draw:
+        writable_file(args.draw, "--draw")
     band = parse_band(args.band) if args.reduce is not None else None
     result = realize(parse_coefficients(args.num, "--num"), parse_coefficients(args.den, "--den"),
                      method=args.method, reduce=args.reduce, band=band)

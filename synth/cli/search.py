@@ -151,8 +151,11 @@ def search_command(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def report_command(args: argparse.Namespace) -> dict[str, Any] | str:
+    from synth.cli._paths import writable_dir
     from synth.search.report import build_report, report_text
 
+    if args.out is not None:
+        writable_dir(args.out, "--out")
     report = build_report(args.store, top=args.top, plant_version=args.plant_version,
                           criterion=args.criterion, settings_key=args.settings_key,
                           out_dir=args.out, winners=args.winners)

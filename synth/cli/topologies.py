@@ -130,8 +130,10 @@ def _family_record(fam, network_text) -> dict:
 
 
 def draw_command(args: argparse.Namespace) -> dict:
+    from synth.cli._paths import writable_file
     from synth.draw import draw_network
 
+    writable_file(args.output, "-o/--output")
     net = resolve_network(args.network)
     values = parse_values(args.values) if args.values else None
     draw_network(net, args.output, values=values, style=args.style)
