@@ -50,7 +50,7 @@ def build_report(store_path: str | Path, *, top: int = 20, plant_version: str | 
     """
     if not Path(store_path).exists():
         raise ReportError(f"no result store at {store_path}")
-    with ResultStore(store_path) as store:
+    with ResultStore(store_path, readonly=True) as store:
         scope = choose_scope(store, plant_version, criterion, settings_key)
         records = store.results(scope, role="search")
         refs = {r.name: r for r in store.results(scope, role="reference")}

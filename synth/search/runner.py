@@ -55,7 +55,7 @@ from synth.search.methods import (
     METHODS, ORDER_OPTIMIZER, REFERENCE_TARGETS, SC5_OPTIMIZER, method_path, order_target,
 )
 from synth.search.plant_cache import frequency_key, plant_version, write_plant_cache
-from synth.search.store import ResultRecord, ResultStore, Scope
+from synth.search.store import ResultRecord, ResultStore, Scope, StoreLock, check_store_file
 from synth.search.tasks import NO_NETWORK, Task, TaskConfig, task_seed
 
 CRITERIA = ("Jf", "Jt")
@@ -318,11 +318,15 @@ def run_search(spec: SearchSpec, grid: ModelGrid, store_path: str | Path, *,
     settings = spec.result_settings(fr)
     scope = Scope(plant_version(grid), spec.criterion, version_key(settings))
     store_path = Path(store_path)
-    plant_dir = write_plant_cache(grid, fr, store_path.with_name(store_path.name + ".plant"))
-    config = TaskConfig(plant_path=str(plant_dir), criterion=spec.criterion,
-                        optimizer=spec.optimizer_path, n_starts=spec.n_starts,
-                        max_iter=spec.max_iter)
-    with ResultStore(store_path) as store:
+    if store_path.exists():
+        check_store_file(store_path)          # refused before a lock or a .plant/ appears
+    # one search per store (the lock names its owner); the store is checked to be ours
+    # before the plant cache is written beside it
+    with StoreLock(store_path), ResultStore(store_path) as store:
+        plant_dir = write_plant_cache(grid, fr, store_path.with_name(store_path.name + ".plant"))
+        config = TaskConfig(plant_path=str(plant_dir), criterion=spec.criterion,
+                            optimizer=spec.optimizer_path, n_starts=spec.n_starts,
+                            max_iter=spec.max_iter)
         plan = _plan(spec, store, families, progress)
         if spec.references:
             plan, refs = merge_named_references(spec, plan, reference_tasks(spec))

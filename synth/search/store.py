@@ -25,7 +25,10 @@ Example::
 
 from __future__ import annotations
 
+import fcntl
 import json
+import os
+import socket
 import sqlite3
 import time
 from dataclasses import asdict, dataclass, field
@@ -35,6 +38,11 @@ from typing import Any, Iterable
 from synth.errors import SynthError
 
 SCHEMA_VERSION = 1
+#: ``PRAGMA application_id`` of a synth result store ("SYNT"): a file without it (and
+#: without the tables of a store made before it was set) is not ours and is never written.
+APPLICATION_ID = 0x53594E54
+_SQLITE_MAGIC = b"SQLite format 3\x00"
+_TABLES = {"meta", "runs", "results", "plans"}
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS meta (
@@ -87,6 +95,71 @@ CREATE INDEX IF NOT EXISTS results_by_scope_j
 
 class StoreError(SynthError, RuntimeError):
     """The result store is unusable (wrong schema, conflicting row, closed)."""
+
+
+class StoreInUseError(StoreError):
+    """Another process holds the store's lock (a second ``synth search`` on one store)."""
+
+    exit_code = 1
+
+
+class StoreLock:
+    """An exclusive lock of one store for one search: ``<store>.lock`` held with
+    ``flock`` (released by the kernel if the process dies, so a killed run never leaves a
+    stale lock), holding the owner's pid, host and start time for the refusal message.
+
+    A second search on the store is refused at once with :class:`StoreInUseError`
+    naming the owner.  The file is removed on release.  Use as a context manager.
+    """
+
+    def __init__(self, store_path: str | Path):
+        self.path = Path(str(store_path) + ".lock")
+        self._fd: int | None = None
+
+    def acquire(self) -> "StoreLock":
+        while True:
+            try:
+                fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+            except OSError as exc:
+                raise StoreError(f"cannot create the lock file {self.path}: "
+                                 f"{exc.strerror or exc}") from None
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                owner = os.pread(fd, 4096, 0).decode("utf-8", "replace").strip()
+                os.close(fd)
+                raise StoreInUseError(
+                    f"the store {str(self.path)[:-5]} is in use by another synth search "
+                    f"({owner or 'owner unknown'}); wait for it to finish or stop it, "
+                    "or give another --store") from None
+            try:                # its last owner may have removed the file meanwhile
+                same = os.stat(self.path).st_ino == os.fstat(fd).st_ino
+            except FileNotFoundError:
+                same = False
+            if not same:
+                os.close(fd)
+                continue
+            text = (f"pid {os.getpid()} on host {socket.gethostname()}, started "
+                    f"{time.strftime('%Y-%m-%d %H:%M:%S %Z')}")
+            os.ftruncate(fd, 0)
+            os.pwrite(fd, text.encode(), 0)
+            self._fd = fd
+            return self
+
+    def release(self) -> None:
+        if self._fd is not None:
+            try:
+                os.unlink(self.path)
+            except FileNotFoundError:
+                pass
+            os.close(self._fd)
+            self._fd = None
+
+    def __enter__(self) -> "StoreLock":
+        return self.acquire()
+
+    def __exit__(self, *exc: object) -> None:
+        self.release()
 
 
 @dataclass(frozen=True)
@@ -144,21 +217,71 @@ _JSON_COLUMNS = ("params", "worst", "detail")
 
 
 class ResultStore:
-    """A search-result database (see the module docstring); use as a context manager."""
+    """A search-result database (see the module docstring); use as a context manager.
 
-    def __init__(self, path: str | Path):
+    ``readonly=True`` (what reports use) opens an existing store with SQLite's
+    ``mode=ro``: nothing is written, the journal mode is left alone.  Writable opening
+    creates a new store where no file exists; an existing file is used only when it is a
+    synth store (:func:`check_store_file`): an empty, truncated, non-SQLite or foreign
+    SQLite file is refused with a :class:`StoreError` before anything is written to it.
+    """
+
+    def __init__(self, path: str | Path, *, readonly: bool = False):
         self.path = Path(path)
+        self.readonly = readonly
+        exists = self.path.exists()
+        if exists or readonly:
+            check_store_file(self.path)
         try:
-            self._conn = sqlite3.connect(str(self.path), timeout=30.0, isolation_level=None)
+            if readonly:
+                uri = self.path.resolve().as_uri() + "?mode=ro"
+                self._conn = sqlite3.connect(uri, uri=True, timeout=30.0, isolation_level=None)
+            else:
+                self._conn = sqlite3.connect(str(self.path), timeout=30.0, isolation_level=None)
         except sqlite3.Error as exc:
             raise StoreError(f"cannot open result store {self.path}: {exc}") from None
-        self._conn.row_factory = sqlite3.Row
+        try:
+            self._conn.row_factory = sqlite3.Row
+            if exists:
+                self._check_ours()
+            if not readonly:
+                self._make_writable(new=not exists)
+        except sqlite3.DatabaseError as exc:
+            self._conn.close()
+            raise StoreError(f"{self.path} is damaged or not a synth result store ({exc}); "
+                             "choose another --store") from None
+        except BaseException:
+            self._conn.close()
+            raise
+
+    def _check_ours(self) -> None:
+        """Refuse (without writing) a database that is not a synth result store."""
+        app_id = self._conn.execute("PRAGMA application_id").fetchone()[0]
+        tables = {r[0] for r in self._conn.execute(
+            "SELECT name FROM sqlite_master WHERE type='table'")}
+        if app_id not in (0, APPLICATION_ID) or not _TABLES <= tables:
+            raise StoreError(f"{self.path} is an SQLite database but not a synth result store "
+                             f"(tables: {', '.join(sorted(tables)) or 'none'}); it was not "
+                             "changed; choose another --store")
+        row = self._conn.execute("SELECT value FROM meta WHERE name='schema_version'").fetchone()
+        if row is None or str(row[0]) != str(SCHEMA_VERSION):
+            raise StoreError(f"{self.path} has schema version {None if row is None else row[0]}, "
+                             f"this code reads version {SCHEMA_VERSION}; it was not changed; "
+                             "use a matching synth version or another --store")
+        # a full read of every table catches a truncated file before it is used
+        for table in sorted(_TABLES):
+            self._conn.execute(f"SELECT COUNT(*) FROM {table}").fetchone()
+
+    def _make_writable(self, new: bool) -> None:
         mode = self._conn.execute("PRAGMA journal_mode=WAL").fetchone()[0]
         if mode.lower() != "wal":
             raise StoreError(f"{self.path}: SQLite refused WAL mode (got {mode!r})")
         self._conn.execute("PRAGMA synchronous=FULL")
         self._conn.execute("PRAGMA foreign_keys=ON")
-        self._create_schema()
+        if new:
+            self._create_schema()
+        self._conn.execute(f"PRAGMA application_id={APPLICATION_ID}")
+        self._conn.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
 
     # -- lifecycle ---------------------------------------------------------------
     def __enter__(self) -> "ResultStore":
@@ -288,6 +411,26 @@ class ResultStore:
             "settings_key=? ORDER BY run_id DESC LIMIT 1",
             (scope.plant_version, scope.criterion, scope.settings_key)).fetchone()
         return None if row is None else json.loads(row[0])
+
+
+def check_store_file(path: Path) -> None:
+    """Refuse, without opening it with SQLite, a path that cannot be a synth store: missing,
+    not a regular file, empty, or not starting with the SQLite header."""
+    if not path.exists():
+        raise StoreError(f"no result store at {path}")
+    if not path.is_file():
+        raise StoreError(f"{path} is not a file; give the result store's file as --store")
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(len(_SQLITE_MAGIC))
+    except OSError as exc:
+        raise StoreError(f"cannot read {path}: {exc.strerror or exc}") from None
+    if not head:
+        raise StoreError(f"{path} is an empty file, not a synth result store; it was not "
+                         "changed; remove it or choose another --store")
+    if head != _SQLITE_MAGIC:
+        raise StoreError(f"{path} is not an SQLite database (so not a synth result store); "
+                         "it was not changed; choose another --store")
 
 
 class _Transaction:
