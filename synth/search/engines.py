@@ -43,6 +43,7 @@ import threading
 import uuid
 import warnings
 from abc import ABC, abstractmethod
+from pathlib import Path
 from typing import Any, Callable, Collection, Iterator, Mapping, Sequence
 
 from synth.errors import SynthError
@@ -58,6 +59,30 @@ SINGLE_THREAD_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
                      "NUMEXPR_NUM_THREADS": "1", "SYNTH_EIG_THREADS": "1"}
 
 ENGINES = ("serial", "local", "dask")
+
+
+def worker_path_env() -> dict[str, str]:
+    """Environment that makes pool workers import *this* ``synth`` (and ``topologies``),
+    whatever folder the search was started from.
+
+    Python 3.11's fork server is started as ``python -c …`` and ignores the parent's
+    ``sys.path``, so the current folder came first on its path: started from a folder
+    holding a directory named ``synth`` (a checkout's parent, a project folder), the
+    workers imported that instead and died.  ``PYTHONSAFEPATH`` keeps the current folder
+    off the path, and the folder this package was imported from goes first on
+    ``PYTHONPATH`` (unless it is a site-packages folder, which is on the path anyway)."""
+    import site
+
+    import synth
+
+    root = str(Path(synth.__file__).resolve().parent.parent)
+    env = {"PYTHONSAFEPATH": "1"}
+    sites = {str(Path(p).resolve()) for p in [*site.getsitepackages(),
+                                                site.getusersitepackages()]}
+    if root not in sites:
+        rest = [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p and p != root]
+        env["PYTHONPATH"] = os.pathsep.join([root, *rest])
+    return env
 
 
 class EngineError(SynthError, RuntimeError):
@@ -285,8 +310,9 @@ class LocalEngine(Engine):
         if self._pool is None:
             # The fork server and spawned children copy os.environ when they start (workers
             # start lazily, so the variables stay set for the engine's lifetime).
-            self._saved_env = {k: os.environ.get(k) for k in SINGLE_THREAD_ENV}
-            os.environ.update(SINGLE_THREAD_ENV)
+            env = SINGLE_THREAD_ENV | worker_path_env()
+            self._saved_env = {k: os.environ.get(k) for k in env}
+            os.environ.update(env)
             self._pool = cf.ProcessPoolExecutor(
                 max_workers=self.workers, mp_context=_worker_context(),
                 initializer=_init_local_worker, initargs=(plant_path,))
