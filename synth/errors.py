@@ -19,9 +19,18 @@ class NetworkParseError(SynthError, ValueError):
         self.text = text
         self.position = position
         if position is not None:
-            pointer = " " * position + "^"
-            message = f"{message} at position {position}\n  {text}\n  {pointer}"
+            message = f"{message} at position {position}: {_excerpt(text, position)}"
         super().__init__(message)
+
+
+def _excerpt(text: str, position: int, width: int = 30) -> str:
+    """One line of ``text`` around ``position`` with ``^`` just before the character there
+    (at the end for an end of input), at most ``width`` characters each side."""
+    text = str(text).replace("\n", " ")
+    before = text[max(0, position - width):position]
+    after = text[position + 1:position + 1 + width]
+    return (("…" if position > width else "") + before + "^" + text[position:position + 1]
+            + after + ("…" if position + 1 + width < len(text) else ""))
 
 
 class NotPositiveRealError(SynthError, ValueError):

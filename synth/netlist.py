@@ -127,6 +127,12 @@ def _node_names(graph_net: GraphNetwork) -> dict:
 
 
 def _checked_values(network: Network, values: Mapping[str, float]) -> dict[str, float]:
+    graph = network.to_graph()
+    u, v = graph.terminals
+    if u == v or u not in graph.graph or v not in graph.graph or not nx.has_path(graph.graph, u, v):
+        # the same refusal as the admittance's: such a "network" transmits no torque
+        raise ParameterError("the terminals are not connected: the admittance is identically "
+                             "zero, so there is no network to export")
     array = network.value_array(values)  # validates names, positivity, finiteness
     return dict(zip(network.element_names, (float(x) for x in array[0])))
 

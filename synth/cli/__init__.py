@@ -49,7 +49,32 @@ def build_parser() -> argparse.ArgumentParser:
         register = getattr(module, "register", None)
         if register is not None:
             register(subparsers)
+    _finite_floats(parser)
     return parser
+
+
+def finite_float(text: str) -> float:
+    """argparse type of every float option: a finite number (``nan``/``inf`` refused)."""
+    import math
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+    return value
+
+
+def _finite_floats(parser: argparse.ArgumentParser) -> None:
+    """Make every ``type=float`` option of ``parser`` and its subcommands :func:`finite_float`
+    (so no NaN or infinity reaches a solver from an option)."""
+    for action in parser._actions:
+        if action.type is float:
+            action.type = finite_float
+        if isinstance(action, argparse._SubParsersAction):
+            for sub in set(action.choices.values()):
+                _finite_floats(sub)
 
 
 def emit(result: Any, as_json: bool) -> None:

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from synth.cli import add_json_flag
 from synth.cli._paths import writable_file
-from synth.errors import ParameterError
+from synth.errors import EnvironmentProblem, ParameterError
 from synth.netlist import read_netlist, to_json_netlist, to_spice
 from synth.networks import HAND_DESIGNS, parse_values, resolve_network
 from synth.networks.named import _normalise_name
@@ -46,7 +46,13 @@ def run(args: argparse.Namespace) -> dict | str:
     if args.output:
         writable_file(args.output, "-o/--output")
     if args.read:
-        network, values = read_netlist(Path(args.read).read_text())
+        try:
+            text = Path(args.read).read_text(encoding="utf-8")
+        except UnicodeDecodeError:
+            raise ParameterError(f"--read {args.read}: not a text netlist (SPICE or JSON)") from None
+        except OSError as exc:
+            raise EnvironmentProblem(f"--read {args.read}: {exc.strerror or exc}") from None
+        network, values = read_netlist(text)
         text = to_spice(network, values, args.name)
     else:
         if not args.network:

@@ -324,6 +324,8 @@ class GraphNetwork(Network):
                 data = json.loads(data)
             except json.JSONDecodeError as exc:
                 raise NetworkParseError(f"invalid JSON: {exc.msg}", data, exc.pos) from None
+            except RecursionError:
+                raise NetworkParseError("graph JSON nested too deeply") from None
         if not isinstance(data, Mapping) or "terminals" not in data or "edges" not in data:
             raise NetworkParseError('graph JSON needs "terminals" and "edges"')
         graph = nx.MultiGraph()
@@ -647,18 +649,28 @@ def parse(text: Union[str, Mapping]) -> Network:
 
 
 def parse_values(text: str) -> dict[str, float]:
-    """Parse ``"k=194.1,c=5.744,b=0.1699"`` into a dict; never evaluates input."""
+    """Parse ``"k=194.1,c=5.744,b=0.1699"`` into a dict; never evaluates input.
+
+    Every value must be a finite number and every name given once (ParameterError)."""
     values: dict[str, float] = {}
+    if not isinstance(text, str):
+        raise ParameterError(f"element values must be text name=value,..., got {type(text).__name__}")
     for item in (t.strip() for t in text.split(",")):
         if not item:
             continue
         name, sep, val = item.partition("=")
-        if not sep:
+        name = name.strip()
+        if not sep or not name:
             raise ParameterError(f"expected name=value, got {item!r}")
         try:
-            values[name.strip()] = float(val)
+            value = float(val)
         except ValueError:
-            raise ParameterError(f"not a number for {name.strip()!r}: {val!r}") from None
+            raise ParameterError(f"not a number for {name!r}: {val!r}") from None
+        if not np.isfinite(value):
+            raise ParameterError(f"{name} must be a finite number, got {val.strip()!r}")
+        if name in values:
+            raise ParameterError(f"{name} is given twice")
+        values[name] = value
     return values
 
 

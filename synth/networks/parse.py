@@ -22,6 +22,11 @@ from synth.errors import NetworkParseError
 from synth.networks.elements import Kind
 from synth.networks.tree import Element, Node, Parallel, Series
 
+#: Deepest nesting of s(...)/p(...) accepted: far beyond any network one can optimise
+#: (each level adds an element), well within Python's recursion limit for everything
+#: that walks the tree afterwards.
+MAX_DEPTH = 100
+
 _INDEX_CHARS = set("0123456789abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ_")
 
 
@@ -30,6 +35,7 @@ class _Parser:
         self.text = text
         self.pos = 0
         self.names: dict[str, int] = {}
+        self.depth = 0
 
     def error(self, message: str, position: int | None = None) -> NetworkParseError:
         return NetworkParseError(message, self.text, self.pos if position is None else position)
@@ -66,10 +72,15 @@ class _Parser:
                 raise self.error(f"'{char}' must be followed by '(' (series/parallel); "
                                  "element names start with k, c or b")
             self.pos += 1
+            self.depth += 1
+            if self.depth > MAX_DEPTH:
+                raise self.error(f"nesting deeper than {MAX_DEPTH} levels of s(...)/p(...); "
+                                 "flatten it (s(a,s(b,c)) is s(a,b,c))", start)
             children = [self.network()]
             while self.peek() == ",":
                 self.pos += 1
                 children.append(self.network())
+            self.depth -= 1
             if self.peek() != ")":
                 got = self.peek()
                 raise self.error(f"expected ',' or ')', found {repr(got) if got else 'end of input'}")

@@ -119,6 +119,10 @@ class SearchSpec:
             raise SearchError("--starts must be ≥ 0 and --max-iter ≥ 1")
         if self.order_curve is not None and self.order_curve < 0:
             raise SearchError("--order-curve must be ≥ 0")
+        if self.optimizer is not None:
+            from synth.search.tasks import check_optimizer
+
+            check_optimizer(self.optimizer)
 
     @property
     def curve_orders(self) -> range:

@@ -97,6 +97,27 @@ def resolve_optimizer(path: str) -> Optimizer:
     return fn
 
 
+def check_optimizer(path: str) -> Optimizer:
+    """:func:`resolve_optimizer`, then check that what it names can be called as an
+    optimiser (``fn(network, grid, fr, *, criterion, seed, n_starts, max_iter)``), so a
+    wrong ``--optimizer`` is refused before any work, not by every task."""
+    import inspect
+
+    fn = resolve_optimizer(path)
+    if not callable(fn):
+        raise SynthError(f"optimizer {path!r} is a {type(fn).__name__}, not a function")
+    try:
+        signature = inspect.signature(fn)
+    except (TypeError, ValueError):
+        return fn                       # no signature to check (some builtins): trust it
+    try:
+        signature.bind(None, None, None, criterion="Jf", seed=0, n_starts=1, max_iter=1)
+    except TypeError as exc:
+        raise SynthError(f"optimizer {path!r} is not an optimiser ({exc}); it must take "
+                         "(network, grid, fr, *, criterion, seed, n_starts, max_iter)") from None
+    return fn
+
+
 def run_task(task: Task, config: TaskConfig) -> ResultRecord:
     """Optimise one topology and return its result record (the remote entry point).
 
