@@ -92,10 +92,28 @@ def enumerate_command(args: argparse.Namespace):
     from topologies import api as topologies
     from topologies.facts import describe, network_text
 
+    from synth.enumeration import (GENERAL_LIMIT, check_enumerable, check_families,
+                                   series_parallel_counts)
+    from topologies.filters import Filters
+    from topologies.general import count_general
+
     filters = _filters(args)
+    f = Filters.make(args.max_elements, **filters)
     if args.count:
-        counts = topologies.count_networks(args.max_elements, **filters)
+        # series-parallel networks by formula (any size up to the counting limit, nothing
+        # built); the others have no formula and are counted by enumeration, up to a limit
+        if not f.series_parallel_only and f.max_elements > GENERAL_LIMIT:
+            raise ParameterError(
+                f"counting non-series-parallel networks (--all) is limited to {GENERAL_LIMIT} "
+                f"elements (no formula: they are enumerated), got {f.max_elements}")
+        counts = series_parallel_counts(f)
+        if not f.series_parallel_only:
+            counts = {n: c + count_general(n, f) for n, c in counts.items()}
         return {"counts": {str(n): c for n, c in counts.items()}, "total": sum(counts.values())}
+    if args.families:
+        check_families(f)
+    else:
+        check_enumerable(f)          # refused now, not after hours or all the memory
     out = sys.stdout
     if args.families:
         families = (_family_record(fam, network_text)

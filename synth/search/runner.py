@@ -119,6 +119,16 @@ class SearchSpec:
             raise SearchError("--starts must be ≥ 0 and --max-iter ≥ 1")
         if self.order_curve is not None and self.order_curve < 0:
             raise SearchError("--order-curve must be ≥ 0")
+        try:
+            from synth.enumeration import check_families
+            from topologies.filters import Filters
+        except ImportError:
+            pass                    # no enumerator: enumerate_families says so when used
+        else:
+            check_families(Filters.make(self.max_elements, kinds=self.kinds,
+                                        series_parallel_only=self.series_parallel_only,
+                                        irreducible=self.irreducible,
+                                        max_reactive=self.max_reactive))
         if self.optimizer is not None:
             from synth.search.tasks import check_optimizer
 
