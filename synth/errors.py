@@ -26,11 +26,18 @@ class NetworkParseError(SynthError, ValueError):
 def _excerpt(text: str, position: int, width: int = 30) -> str:
     """One line of ``text`` around ``position`` with ``^`` just before the character there
     (at the end for an end of input), at most ``width`` characters each side."""
-    text = str(text).replace("\n", " ")
-    before = text[max(0, position - width):position]
-    after = text[position + 1:position + 1 + width]
-    return (("…" if position > width else "") + before + "^" + text[position:position + 1]
+    text = str(text)
+    before = _printable(text[max(0, position - width):position])
+    after = _printable(text[position + 1:position + 1 + width])
+    return (("…" if position > width else "") + before + "^"
+            + _printable(text[position:position + 1])
             + after + ("…" if position + 1 + width < len(text) else ""))
+
+
+def _printable(text: str) -> str:
+    """``text`` with line breaks and other unprintable characters escaped (one line)."""
+    return "".join(ch if ch.isprintable() else ch.encode("unicode_escape").decode("ascii")
+                   for ch in text)
 
 
 class NotPositiveRealError(SynthError, ValueError):

@@ -127,6 +127,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if debug:
             raise
         code, message = describe_failure(exc)
+        message = " ".join(line.strip() for line in message.splitlines()) or type(exc).__name__
         if as_json:
             json.dump({"error": type(exc).__name__, "message": message}, sys.stdout, indent=2)
             sys.stdout.write("\n")

@@ -31,6 +31,7 @@ Example::
 from __future__ import annotations
 
 import functools
+import math
 import itertools
 import json
 from typing import Iterable, Mapping, Sequence, Union
@@ -328,6 +329,12 @@ class GraphNetwork(Network):
                 raise NetworkParseError("graph JSON nested too deeply") from None
         if not isinstance(data, Mapping) or "terminals" not in data or "edges" not in data:
             raise NetworkParseError('graph JSON needs "terminals" and "edges"')
+        if not isinstance(data["terminals"], (list, tuple)) or len(data["terminals"]) != 2:
+            raise NetworkParseError(f'"terminals" must be a list of two nodes, '
+                                    f'got {data["terminals"]!r}')
+        if not isinstance(data["edges"], (list, tuple)):
+            raise NetworkParseError(f'"edges" must be a list of [u, v, name], '
+                                    f'got {data["edges"]!r}')
         graph = nx.MultiGraph()
         terminals = tuple(_node_id(t) for t in data["terminals"])
         graph.add_nodes_from(terminals)
@@ -496,7 +503,18 @@ def _spanning_structures(net: GraphNetwork) -> tuple[list, list]:
     if not nx.has_path(net.graph, u, v):
         raise ParameterError("the terminals are not connected: the admittance is identically zero")
     edges = tuple((a, b) for a, b, _ in _core_edges(net))
+    n = len({x for e in edges for x in e})
+    subsets = math.comb(len(edges), n - 1) + math.comb(len(edges), max(n - 2, 0))
+    if subsets > MAX_EDGE_SUBSETS:
+        raise ParameterError(
+            f"the graph ({len(edges)} elements on {n} nodes) is too large for the exact "
+            f"admittance by spanning trees ({subsets:,} edge subsets to try, limit "
+            f"{MAX_EDGE_SUBSETS:,}); write a series-parallel network as s(...)/p(...) text")
     return _spanning_structures_cached(edges, net.terminals)
+
+
+#: Most edge subsets the spanning-tree admittance of a graph may try (a few seconds).
+MAX_EDGE_SUBSETS = 1_000_000
 
 
 def _elements_on_terminal_paths(graph: nx.MultiGraph, u, v) -> set[str]:
