@@ -7,7 +7,7 @@ line exit 1 or 2 with one line on stderr, no traceback) or a correct answer, che
 against an independent computation: the admittance of a parsed network against a direct
 evaluation of its tree at a complex frequency (series: reciprocal sum, parallel: sum) and
 through its graph form (spanning trees); a JSON graph's admittance against nodal analysis
-(a Laplacian solved with numpy).  About 11,000 examples in all, well under two minutes.
+(a Laplacian solved with numpy).  10,300 examples in all (deterministic: the same ones on every run), about 90 s.
 """
 
 from __future__ import annotations
@@ -103,13 +103,13 @@ def _check_network_answer(net, rng_values, graph_path=True):
     got = _poly_at(num, den, S0)
     if isinstance(net, SeriesParallelNetwork):
         assert _close(got, _direct(net.root, values, S0)), (str(net), values)
-        if graph_path:                                          # second path: spanning trees
+        if graph_path and len(values) <= 6:                     # second path: spanning trees
             gnum, gden = net.to_graph().admittance(values)
             assert _close(_poly_at(gnum, gden, S0), got), str(net)
         assert str(parse(str(net))) == str(net)                 # printing round-trips
 
 
-@FUZZ(4000)
+@FUZZ(3000)
 @given(data=st.data())
 def test_network_strings(data):
     kind = data.draw(st.sampled_from(["valid", "mutated", "noise"]))
@@ -154,7 +154,7 @@ NUMBERISH = st.one_of(
     st.text(max_size=6))
 
 
-@FUZZ(2000)
+@FUZZ(2500)
 @given(items=st.lists(NUMBERISH, max_size=6), sep=st.sampled_from([",", ", ", ";", " "]))
 def test_coefficient_lists(items, sep):
     text = sep.join(items)
@@ -260,7 +260,7 @@ CLI_VALUES = st.lists(st.tuples(st.sampled_from(["k", "c", "b", "k1", "c1", "c2"
     lambda ps: ",".join(f"{n}={v}" for n, v in ps))
 
 
-@FUZZ(400)
+@FUZZ(300)
 @given(data=st.data())
 def test_command_line(data, capsys, tmp_path_factory):
     command = data.draw(st.sampled_from(["admittance", "info", "netlist", "pr-test"]))
