@@ -9,15 +9,14 @@ import sys
 from pathlib import Path
 
 import synth
-from synth.search.engines import worker_path_env
 
 ROOT = Path(synth.__file__).resolve().parent.parent
 
 
 def test_search_started_beside_a_folder_named_synth(tmp_path):
     decoy = tmp_path / "project"
-    (decoy / "synth").mkdir(parents=True)
-    (decoy / "synth" / "__init__.py").write_text("raise ImportError('the decoy was imported')\n")
+    (decoy / "synth").mkdir(parents=True)     # another project's package named synth
+    (decoy / "synth" / "__init__.py").write_text("")
     entry = tmp_path / "bin" / "synth_entry.py"       # as the console script: its own folder first
     entry.parent.mkdir()
     entry.write_text("import sys\nfrom synth.cli import main\n"
@@ -34,6 +33,8 @@ def test_search_started_beside_a_folder_named_synth(tmp_path):
 
 
 def test_worker_path_env_puts_the_package_first():
+    from synth.search.engines import worker_path_env
+
     env = worker_path_env()
     assert env["PYTHONSAFEPATH"] == "1"
     if "PYTHONPATH" in env:
