@@ -173,3 +173,16 @@ def test_json_error_object_on_stdout(capsys):
     code, out, err = run(capsys, "network", "admittance", "s(k,c)", "--params", "k=1,c=nan",
                          "--json")
     assert code == 2 and json.loads(out)["error"] == "ParameterError"
+
+
+def test_too_many_jobs_is_refused_before_any_file(tmp_path, capsys):
+    code, out, err = run(capsys, "search", "--max-elements", "2", "--plant", "synthetic:small",
+                         "--store", str(tmp_path / "r.sqlite"), "--jobs", "100000")
+    assert code == 2 and "--jobs 100000" in one_line(err)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_store_in_an_unwritable_folder_is_an_environment_error(capsys):
+    code, out, err = run(capsys, "search", "--max-elements", "2", "--plant", "synthetic:small",
+                         "--store", "/sys/synth-test.sqlite", "--engine", "serial")
+    assert code == 1 and "writable folder" in one_line(err)

@@ -279,8 +279,7 @@ class LocalEngine(Engine):
     name = "local"
 
     def __init__(self, jobs: int):
-        if jobs < 1:
-            raise EngineError(f"--jobs must be at least 1, got {jobs}")
+        check_engine_options("local", jobs)
         self.workers = jobs
         self._pool: cf.ProcessPoolExecutor | None = None
         self._saved_env: dict[str, str | None] = {}
@@ -444,6 +443,21 @@ class DaskEngine(Engine):
         if self._cluster is not None:
             self._cluster.close()
             self._cluster = None
+
+
+def check_engine_options(name: str, jobs: int) -> None:
+    """Refuse an unknown engine or a worker count that cannot be run (EngineError), before
+    anything is started or written."""
+    if name not in ENGINES:
+        raise EngineError(f"unknown engine {name!r}; choose one of {ENGINES}")
+    if name != "local":
+        return
+    if jobs < 1:
+        raise EngineError(f"--jobs must be at least 1, got {jobs}")
+    limit = max(64, 8 * (os.cpu_count() or 1))
+    if jobs > limit:
+        raise EngineError(f"--jobs {jobs} is more worker processes than this machine can "
+                          f"run usefully ({os.cpu_count()} cores; limit {limit})")
 
 
 def make_engine(name: str, jobs: int = 2, scheduler: str | None = None) -> Engine:

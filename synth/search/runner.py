@@ -49,7 +49,7 @@ from synth import __version__
 from synth.errors import SynthError
 from synth.lti import FrequencyResponseSet, ModelGrid, version_key
 from synth.networks import NAMED_NETWORKS, Network, parse
-from synth.search.engines import make_engine
+from synth.search.engines import check_engine_options, make_engine
 from synth.search.parents import reductions
 from synth.search.methods import (
     METHODS, ORDER_OPTIMIZER, REFERENCE_TARGETS, SC5_OPTIMIZER, method_path, order_target,
@@ -328,6 +328,7 @@ def run_search(spec: SearchSpec, grid: ModelGrid, store_path: str | Path, *,
     the design frequencies.  Ctrl-C abandons running work, closes the run as
     "interrupted" and returns the summary with ``interrupted=True``.
     """
+    check_engine_options(engine, jobs)          # before the store or the plant cache
     fr = FrequencyResponseSet.from_grid(grid) if fr is None else fr
     settings = spec.result_settings(fr)
     scope = Scope(plant_version(grid), spec.criterion, version_key(settings))

@@ -103,6 +103,12 @@ class StoreInUseError(StoreError):
     exit_code = 1
 
 
+class StoreEnvironmentError(StoreError):
+    """The store's folder does not allow what a search needs (its lock file)."""
+
+    exit_code = 1
+
+
 class StoreLock:
     """An exclusive lock of one store for one search: ``<store>.lock`` held with
     ``flock`` (released by the kernel if the process dies, so a killed run never leaves a
@@ -121,8 +127,9 @@ class StoreLock:
             try:
                 fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
             except OSError as exc:
-                raise StoreError(f"cannot create the lock file {self.path}: "
-                                 f"{exc.strerror or exc}") from None
+                raise StoreEnvironmentError(
+                    f"cannot create the lock file {self.path} beside the store: "
+                    f"{exc.strerror or exc}; choose a --store in a writable folder") from None
             try:
                 fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except BlockingIOError:
