@@ -31,9 +31,9 @@ Example::
 from __future__ import annotations
 
 import functools
-import math
 import itertools
 import json
+import math
 from typing import Iterable, Mapping, Sequence, Union
 
 import networkx as nx
