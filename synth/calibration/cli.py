@@ -108,10 +108,11 @@ def main(argv=None) -> int:
     """``python -m synth.calibration [calibrate] [--report] …`` / ``plot KIND``."""
     import sys
 
-    from synth.cli import emit
-    from synth.errors import SynthError
+    from synth.cli import describe_failure, emit
 
     argv = list(sys.argv[1:] if argv is None else argv)
+    debug = "--debug" in argv
+    argv = [a for a in argv if a != "--debug"]
     if not argv or argv[0].startswith("-"):
         argv = ["calibrate"] + argv
     parser = argparse.ArgumentParser(prog="python -m synth.calibration")
@@ -119,8 +120,11 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         result = args.handler(args)
-    except SynthError as exc:
-        print(f"synth.calibration: error: {exc}", file=sys.stderr)
-        return 2
+    except Exception as exc:  # noqa: BLE001 - the same contract as the synth command line
+        if debug:
+            raise
+        code, message = describe_failure(exc)
+        print(f"synth.calibration: error: {' '.join(message.splitlines())}", file=sys.stderr)
+        return code
     emit(result, getattr(args, "json", False))
     return 0
