@@ -50,7 +50,9 @@ def calibrate_command(args: argparse.Namespace) -> dict:
     from synth.calibration import parameter_set as ps
     from synth.calibration.report import DEFAULT_OUTPUT, build_report, write_report
 
-    output = Path(args.output) if args.output else DEFAULT_OUTPUT
+    from synth.cli._paths import writable_dir
+
+    output = writable_dir(Path(args.output) if args.output else DEFAULT_OUTPUT)
     summary: dict = {}
     if not args.report:
         from synth.calibration.calibrate import calibrated_layout, multistart
@@ -92,7 +94,9 @@ def calibrate_command(args: argparse.Namespace) -> dict:
 def plot_command(args: argparse.Namespace) -> dict | None:
     from synth.calibration.plots import make_plots
 
-    paths = make_plots(args.kind, Path(args.output))
+    from synth.cli._paths import writable_dir
+
+    paths = make_plots(args.kind, writable_dir(args.output))
     if args.json:
         return {"files": [str(p) for p in paths]}
     for p in paths:
@@ -104,10 +108,11 @@ def main(argv=None) -> int:
     """``python -m synth.calibration [calibrate] [--report] …`` / ``plot KIND``."""
     import sys
 
-    from synth.cli import emit
-    from synth.errors import SynthError
+    from synth.cli import describe_failure, emit
 
     argv = list(sys.argv[1:] if argv is None else argv)
+    debug = "--debug" in argv
+    argv = [a for a in argv if a != "--debug"]
     if not argv or argv[0].startswith("-"):
         argv = ["calibrate"] + argv
     parser = argparse.ArgumentParser(prog="python -m synth.calibration")
@@ -115,8 +120,11 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         result = args.handler(args)
-    except SynthError as exc:
-        print(f"synth.calibration: error: {exc}", file=sys.stderr)
-        return 2
+    except Exception as exc:  # noqa: BLE001 - the same contract as the synth command line
+        if debug:
+            raise
+        code, message = describe_failure(exc)
+        print(f"synth.calibration: error: {' '.join(message.splitlines())}", file=sys.stderr)
+        return code
     emit(result, getattr(args, "json", False))
     return 0

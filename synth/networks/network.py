@@ -33,6 +33,7 @@ from __future__ import annotations
 import functools
 import itertools
 import json
+import math
 from typing import Iterable, Mapping, Sequence, Union
 
 import networkx as nx
@@ -324,8 +325,16 @@ class GraphNetwork(Network):
                 data = json.loads(data)
             except json.JSONDecodeError as exc:
                 raise NetworkParseError(f"invalid JSON: {exc.msg}", data, exc.pos) from None
+            except RecursionError:
+                raise NetworkParseError("graph JSON nested too deeply") from None
         if not isinstance(data, Mapping) or "terminals" not in data or "edges" not in data:
             raise NetworkParseError('graph JSON needs "terminals" and "edges"')
+        if not isinstance(data["terminals"], (list, tuple)) or len(data["terminals"]) != 2:
+            raise NetworkParseError(f'"terminals" must be a list of two nodes, '
+                                    f'got {data["terminals"]!r}')
+        if not isinstance(data["edges"], (list, tuple)):
+            raise NetworkParseError(f'"edges" must be a list of [u, v, name], '
+                                    f'got {data["edges"]!r}')
         graph = nx.MultiGraph()
         terminals = tuple(_node_id(t) for t in data["terminals"])
         graph.add_nodes_from(terminals)
@@ -494,7 +503,18 @@ def _spanning_structures(net: GraphNetwork) -> tuple[list, list]:
     if not nx.has_path(net.graph, u, v):
         raise ParameterError("the terminals are not connected: the admittance is identically zero")
     edges = tuple((a, b) for a, b, _ in _core_edges(net))
+    n = len({x for e in edges for x in e})
+    subsets = math.comb(len(edges), n - 1) + math.comb(len(edges), max(n - 2, 0))
+    if subsets > MAX_EDGE_SUBSETS:
+        raise ParameterError(
+            f"the graph ({len(edges)} elements on {n} nodes) is too large for the exact "
+            f"admittance by spanning trees ({subsets:,} edge subsets to try, limit "
+            f"{MAX_EDGE_SUBSETS:,}); write a series-parallel network as s(...)/p(...) text")
     return _spanning_structures_cached(edges, net.terminals)
+
+
+#: Most edge subsets the spanning-tree admittance of a graph may try (a few seconds).
+MAX_EDGE_SUBSETS = 1_000_000
 
 
 def _elements_on_terminal_paths(graph: nx.MultiGraph, u, v) -> set[str]:
@@ -647,18 +667,28 @@ def parse(text: Union[str, Mapping]) -> Network:
 
 
 def parse_values(text: str) -> dict[str, float]:
-    """Parse ``"k=194.1,c=5.744,b=0.1699"`` into a dict; never evaluates input."""
+    """Parse ``"k=194.1,c=5.744,b=0.1699"`` into a dict; never evaluates input.
+
+    Every value must be a finite number and every name given once (ParameterError)."""
     values: dict[str, float] = {}
+    if not isinstance(text, str):
+        raise ParameterError(f"element values must be text name=value,..., got {type(text).__name__}")
     for item in (t.strip() for t in text.split(",")):
         if not item:
             continue
         name, sep, val = item.partition("=")
-        if not sep:
+        name = name.strip()
+        if not sep or not name:
             raise ParameterError(f"expected name=value, got {item!r}")
         try:
-            values[name.strip()] = float(val)
+            value = float(val)
         except ValueError:
-            raise ParameterError(f"not a number for {name.strip()!r}: {val!r}") from None
+            raise ParameterError(f"not a number for {name!r}: {val!r}") from None
+        if not np.isfinite(value):
+            raise ParameterError(f"{name} must be a finite number, got {val.strip()!r}")
+        if name in values:
+            raise ParameterError(f"{name} is given twice")
+        values[name] = value
     return values
 
 

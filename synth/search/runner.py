@@ -50,13 +50,13 @@ from synth.design.stability import DEFAULT_RULE
 from synth.errors import SynthError
 from synth.lti import FrequencyResponseSet, ModelGrid, version_key
 from synth.networks import NAMED_NETWORKS, Network, parse
-from synth.search.engines import make_engine
+from synth.search.engines import check_engine_options, make_engine
 from synth.search.parents import reductions
 from synth.search.methods import (
     METHODS, ORDER_OPTIMIZER, REFERENCE_TARGETS, SC5_OPTIMIZER, method_path, order_target,
 )
 from synth.search.plant_cache import frequency_key, plant_version, write_plant_cache
-from synth.search.store import ResultRecord, ResultStore, Scope
+from synth.search.store import ResultRecord, ResultStore, Scope, StoreLock, check_store_file
 from synth.search.tasks import NO_NETWORK, Task, TaskConfig, task_seed
 
 CRITERIA = ("Jf", "Jt")
@@ -121,6 +121,20 @@ class SearchSpec:
             raise SearchError("--starts must be ≥ 0 and --max-iter ≥ 1")
         if self.order_curve is not None and self.order_curve < 0:
             raise SearchError("--order-curve must be ≥ 0")
+        try:
+            from synth.enumeration import check_families
+            from topologies.filters import Filters
+        except ImportError:
+            pass                    # no enumerator: enumerate_families says so when used
+        else:
+            check_families(Filters.make(self.max_elements, kinds=self.kinds,
+                                        series_parallel_only=self.series_parallel_only,
+                                        irreducible=self.irreducible,
+                                        max_reactive=self.max_reactive))
+        if self.optimizer is not None:
+            from synth.search.tasks import check_optimizer
+
+            check_optimizer(self.optimizer)
 
     @property
     def curve_orders(self) -> range:
@@ -318,15 +332,20 @@ def run_search(spec: SearchSpec, grid: ModelGrid, store_path: str | Path, *,
     the design frequencies.  Ctrl-C abandons running work, closes the run as
     "interrupted" and returns the summary with ``interrupted=True``.
     """
+    check_engine_options(engine, jobs)          # before the store or the plant cache
     fr = FrequencyResponseSet.from_grid(grid) if fr is None else fr
     settings = spec.result_settings(fr)
     scope = Scope(plant_version(grid), spec.criterion, version_key(settings))
     store_path = Path(store_path)
-    plant_dir = write_plant_cache(grid, fr, store_path.with_name(store_path.name + ".plant"))
-    config = TaskConfig(plant_path=str(plant_dir), criterion=spec.criterion,
-                        optimizer=spec.optimizer_path, n_starts=spec.n_starts,
-                        max_iter=spec.max_iter)
-    with ResultStore(store_path) as store:
+    if store_path.exists():
+        check_store_file(store_path)          # refused before a lock or a .plant/ appears
+    # one search per store (the lock names its owner); the store is checked to be ours
+    # before the plant cache is written beside it
+    with StoreLock(store_path), ResultStore(store_path) as store:
+        plant_dir = write_plant_cache(grid, fr, store_path.with_name(store_path.name + ".plant"))
+        config = TaskConfig(plant_path=str(plant_dir), criterion=spec.criterion,
+                            optimizer=spec.optimizer_path, n_starts=spec.n_starts,
+                            max_iter=spec.max_iter)
         plan = _plan(spec, store, families, progress)
         if spec.references:
             plan, refs = merge_named_references(spec, plan, reference_tasks(spec))
