@@ -75,7 +75,18 @@ class Target:
         return (measured - self.value) / self.tolerance
 
     def met(self, measured: float) -> bool:
-        return abs(self.residual(measured)) <= 1.0
+        """Met only inside the band (spec decision 4): ``lo ≤ measured ≤ hi`` for a band
+        target (strictly on the side of an infinite band, so the stability targets are
+        hard: Re λ < 0, not ≤ one tolerance above it), ``|measured − value| ≤ tolerance``
+        for a value target (its band is value ± tolerance)."""
+        if measured is None or not math.isfinite(measured):
+            return False
+        if self.band is not None:
+            lo, hi = self.band
+            above = measured > lo if math.isinf(hi) else measured >= lo
+            below = measured < hi if math.isinf(lo) else measured <= hi
+            return bool(above and below)
+        return abs(measured - self.value) <= self.tolerance
 
     def describe_target(self) -> str:
         if self.band is not None:
@@ -104,10 +115,44 @@ TARGETS = (
     Target("nominal_damper_abscissa", "largest Re λ (|Im λ| > 1 rad/s) of the closed loop with the nominal "
            "damper 6.944 over Ω (fit: the subset; report: the shipped grid); stable: < 0", "1/s", 0.1,
            band=(-math.inf, 0.0)),
-    Target("damper_band_low", "lower end of the damper band stabilising every point of Ω (contains 6.944)",
-           "N·m·s/rad", 0.5, band=(0.0, NOMINAL_DAMPER)),
-    Target("damper_band_high", "upper end of the damper band stabilising every point of Ω (contains 6.944)",
-           "N·m·s/rad", 0.5, band=(NOMINAL_DAMPER, math.inf)),
+    # the study's damper-only results (spec; its Tables 3-5, row SC-1), measured on the
+    # shipped grid over Ω by synth.calibration.damper (σ = 1e-3); tolerances = "done when"
+    Target("damper_band_low", "lower end of the stable damper band over Ω (study 6.1328, 5 %)",
+           "N·m·s/rad", 0.05 * 6.1328, value=6.1328),
+    Target("damper_band_high", "upper end of the stable damper band over Ω (study 9.1992, 5 %)",
+           "N·m·s/rad", 0.05 * 9.1992, value=9.1992),
+    Target("damper_low_edge_is_wobble", "mode unstable just below the band is wobble (1 = yes)", "-", 0.5,
+           value=1.0),
+    Target("damper_low_edge_roll", "roll of the lower band edge's trim (study 45, 2 steps)", "deg", 6.0,
+           value=45.0),
+    Target("damper_low_edge_speed", "speed of the lower band edge's trim (study 11, 2 steps)", "m/s", 4.0,
+           value=11.0),
+    Target("damper_low_edge_frequency", "frequency of the lower edge's mode (study 54.40, 10 %)", "rad/s",
+           5.44, value=54.40),
+    Target("damper_high_edge_is_weave", "mode unstable just above the band is weave (1 = yes)", "-", 0.5,
+           value=1.0),
+    Target("damper_high_edge_roll", "roll of the upper band edge's trim (study 0, 2 steps)", "deg", 6.0,
+           value=0.0),
+    Target("damper_high_edge_speed", "speed of the upper band edge's trim (study 75, 2 steps)", "m/s", 4.0,
+           value=75.0),
+    Target("damper_high_edge_frequency", "frequency of the upper edge's mode (study 28.36, 10 %)", "rad/s",
+           2.836, value=28.36),
+    Target("damper_jt_optimum_c", "J_t-optimal damper (study 7.2526, 10 %)", "N·m·s/rad", 0.72526,
+           value=7.2526),
+    Target("damper_jt_optimum_J", "J_t at the optimal damper (study 112.99, 25 %)", "-", 28.25, value=112.99),
+    Target("damper_jt_worst_roll", "roll of J_t's worst trim (study 45; high roll: ≥ 39)", "deg", 6.0,
+           value=45.0),
+    Target("damper_jt_worst_speed", "speed of J_t's worst trim (study 11; ≤ 15)", "m/s", 4.0, value=11.0),
+    Target("damper_jf_optimum_c", "J_f-optimal damper (study 8.0695, 10 %)", "N·m·s/rad", 0.80695,
+           value=8.0695),
+    Target("damper_jf_optimum_J", "J_f at the optimal damper (study 109.84, 25 %)", "-", 27.46, value=109.84),
+    Target("damper_jf_worst_roll", "roll of J_f's worst trim (study 45; high roll: ≥ 39)", "deg", 6.0,
+           value=45.0),
+    Target("damper_jf_worst_speed", "speed of J_f's worst trim (study 9; ≤ 15 m/s)", "m/s", 6.0, value=9.0),
+    Target("C_value", "C on the negative real axis at 75 m/s: −1/9.1992 (study's weave edge, 10 %)", "-",
+           0.0109, value=-1.0 / 9.1992),
+    Target("A_value", "A on the negative real axis at 75 m/s: near −0.18 (wobble boundary c ≈ 5.6, 15 %)",
+           "-", 0.027, value=-0.18),
     Target("upper_body_crossing_frequency", "frequency where the upper-body mode crosses the imaginary axis "
            "('near 2.5', 20 %)", "rad/s", 0.5, value=2.5),
 )

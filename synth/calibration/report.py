@@ -89,8 +89,15 @@ def build_report(layout: dict[str, Any] | None = None, with_sensitivities: bool 
             "unstable_points": [list(k) for k, a in zip(full["keys"], full["abscissae"]) if a >= 0.0],
             "unreachable": [list(k) for k in full["unreachable"]]},
         "nominal_damper": NOMINAL_DAMPER}
+    damper = None
     if full is not None:          # the targets are statements about all of Ω: the shipped grid
         m.values.update(full["values"])
+        from synth.calibration import artefact as art
+        from synth.calibration import damper as D
+
+        grid, fr, _ = art.load_artefact(art.GRID_FILE)
+        damper = D.characteristics(grid, fr)
+        m.values.update(D.target_values(damper))
     targets = []
     for t, r in zip(TARGETS, m.residuals()):
         value = m.values.get(t.name, float("nan"))
@@ -109,6 +116,7 @@ def build_report(layout: dict[str, Any] | None = None, with_sensitivities: bool 
         "crossings_75": [{"omega": c.omega, "value": c.value, "damper": c.damper, "mode": c.mode}
                          for c in m.crossings],
         "feasibility": feasibility,
+        "damper": _json_safe(damper),
         "trends": [{"name": t.name, "statement": t.statement, "holds": t.holds,
                     "numbers": _json_safe({k: v for k, v in t.numbers.items() if k != "table"})}
                    for t in trends],
@@ -158,15 +166,21 @@ def markdown(report: dict[str, Any]) -> str:
              f"Plant version `{report['version']}`; provenance counts {report['provenance_counts']}. "
              "Regenerate with `synth plant calibrate --report` (or `python -m synth.calibration --report`).",
              "", "## Targets (spec, published characteristics)", "",
-             "| target | description | wanted | model | error | scaled residual | met |",
-             "|---|---|---|---|---|---|---|"]
+             "Study vs ours: every published characteristic the model is measured against (the "
+             "damper rows on the shipped grid over Ω, σ = 1e-3; a target is met only inside its band).",
+             "",
+             "| target | description | study (± tolerance) | ours | error | relative error | scaled residual | met |",
+             "|---|---|---|---|---|---|---|---|"]
     for t in report["targets"]:
+        rel = t.get("relative_error")
         lines.append(f"| `{t['name']}` | {t['description']} | {t['target']} | {_fmt(t['model'])} | "
-                     f"{_fmt(t['error'])} | {_fmt(t['scaled_residual'], 3)} | {'yes' if t['met'] else '**no**'} |")
+                     f"{_fmt(t['error'])} | {'—' if rel is None else f'{100 * rel:+.1f} %'} | "
+                     f"{_fmt(t['scaled_residual'], 3)} | {'yes' if t['met'] else '**no**'} |")
     lines += ["", "Other measured values: " + ", ".join(f"`{k}` = {_fmt(v)}" for k, v in report["extra_values"].items()),
               "", "Negative-real-axis crossings of sG(jω) at 75 m/s (ω rad/s, value, damper −1/value N·m·s/rad, "
               "marginal mode): " + "; ".join(f"{c['omega']:.2f}, {c['value']:.4f}, {c['damper']:.3f}, {c['mode']}"
                                               for c in report["crossings_75"]),
+              "", "## The damper on the shipped grid (study's Tables 3–5, SC-1)", "", _damper_md(report),
               "", "## Feasibility (closed loop with a steering damper over Ω)", "", _feasibility_md(report),
               "", "## Qualitative trends", "", "| trend | statement | holds | numbers |", "|---|---|---|---|"]
     for t in report["trends"]:
@@ -199,6 +213,32 @@ def markdown(report: dict[str, Any]) -> str:
         lines += ["Values no measurable target is sensitive to (all |entries| < 0.05): "
                   + ", ".join(f"`{p}`" for j, p in enumerate(sens["paths"]) if np.all(np.abs(finite[:, j]) < 0.05))]
     return "\n".join(lines) + "\n"
+
+
+def _damper_md(report: dict[str, Any]) -> str:
+    d = report.get("damper")
+    if not d:
+        return "not computed (the shipped artefact was not built from this parameter file)"
+    b, jt, jf = d["band"], d.get("jt"), d.get("jf")
+
+    def edge(e):
+        return "—" if not e else f"{e['mode']} at ({_fmt(e['roll_deg'])} deg, {_fmt(e['speed'])} m/s), {e['omega']:.2f} rad/s"
+
+    rows = ["| quantity | study | ours |", "|---|---|---|",
+            f"| stable band (σ = {b['sigma']:g}) | 6.1328 ≤ c ≤ 9.1992 | {_fmt(b['low'], 5)} ≤ c ≤ {_fmt(b['high'], 5)} |",
+            f"| lower edge | wobble at (45 deg, 11 m/s), 54.40 rad/s | {edge(b.get('low_edge'))} |",
+            f"| upper edge | weave at (0 deg, 75 m/s), 28.36 rad/s | {edge(b.get('high_edge'))} |"]
+    if jt:
+        rows.append(f"| J_t optimum | c = 7.2526, J_t = 112.99 (ζ ≈ 0.009), wobble at (45 deg, 11 m/s), 54.56 rad/s "
+                    f"| c = {jt['c']:.4f}, J_t = {jt['J']:.2f} (ζ = {jt['zeta']:.4f}), {jt['mode']} at "
+                    f"({_fmt(jt['roll_deg'])} deg, {_fmt(jt['speed'])} m/s), {jt['omega']:.2f} rad/s |")
+    if jf:
+        rows.append(f"| J_f optimum | c = 8.0695, J_f = 109.84 at (45 deg, 9 m/s), 52.97 rad/s "
+                    f"| c = {jf['c']:.4f}, J_f = {jf['J']:.2f} at ({_fmt(jf['roll_deg'])} deg, "
+                    f"{_fmt(jf['speed'])} m/s), {jf['omega']:.2f} rad/s |")
+    rows += ["", f"Rule (b) at the band's ends: smallest margin to max(0, ρ_nom) + 0.05 = "
+                 f"{_fmt(b.get('rule_b_margin'))} 1/s (positive: rule (b) does not bind)."]
+    return "\n".join(rows)
 
 
 def _feasibility_md(report: dict[str, Any]) -> str:

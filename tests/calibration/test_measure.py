@@ -23,6 +23,21 @@ def test_band_and_value_residuals():
     assert value.residual(float("nan")) == 3.0 and not value.met(float("nan"))
 
 
+def test_a_band_target_is_met_only_inside_its_band():
+    # spec decision 4: a value within one tolerance outside the band is NOT met
+    band = M.Target("f", "", "rad/s", 1.0, band=(47.0, 57.0))
+    assert band.met(47.0) and band.met(57.0) and band.met(50.0)
+    assert not band.met(57.5) and not band.met(46.5) and not band.met(float("nan"))
+    # stability targets are hard: Re λ < 0 strictly, not within a tolerance of it
+    stable = M.TARGET_BY_NAME["nominal_damper_abscissa"]
+    assert stable.met(-1e-6) and not stable.met(0.0) and not stable.met(0.05)
+    unstable = M.TARGET_BY_NAME["upper_body_real_part_low_speed"]
+    assert unstable.met(1e-6) and not unstable.met(0.0) and not unstable.met(-0.05)
+    # a categorical 0/1 target is met only when equal
+    wobble = M.TARGET_BY_NAME["damper_low_edge_is_wobble"]
+    assert wobble.met(1.0) and not wobble.met(0.0)
+
+
 def test_spec_tolerances_in_the_table():
     t = M.TARGET_BY_NAME
     assert t["A_frequency"].tolerance == pytest.approx(0.03 * 47.6)

@@ -1,0 +1,191 @@
+"""The pure steering damper Y = c on a set of trims: its stable band and its optima.
+
+The study's damper-only results (spec, "The study's damper-only results", its Tables 3–5
+row SC-1) are calibration targets; this module measures the same quantities on our plant:
+
+* the **stable band** of c: the interval containing the nominal damper 6.944 in which every
+  closed-loop eigenvalue with |Im λ| > 1 rad/s has Re λ ≤ −σ (spec rule (a), σ = 1e-3 1/s)
+  at every trim; each end is found by bisection (brentq, 1e-6 absolute) on the largest
+  real part, and its *edge* is the trim, eigenvalue and frequency that go unstable just
+  outside it (named by frequency: ``wobble`` above :data:`WOBBLE_MIN` rad/s, ``weave``
+  between :data:`WEAVE_MIN` and it, ``low-speed weave/upper body`` below);
+* rule (b) is checked at the band's ends: the |Im λ| ≤ 1 rad/s eigenvalues may not exceed
+  max(0, ρ_nom) + τ, ρ_nom being theirs with the nominal damper at the same trim;
+* the **J_t optimum**: min over c of max over trims and modes with Im λ > 4 rad/s of
+  tan φ = Im λ/(−Re λ) (a 1-D problem: a scan of the band and a bounded scalar
+  minimisation around the best scan point, 1e-6 in c);
+* the **J_f optimum**: min over c of max over trims and the 100 design frequencies of
+  max(|P11/(1 + jω c G)|, γ/|1 + jω c G|), γ = 16, wheelbase filtering (spec), likewise.
+
+Independent of :mod:`synth.design` (which is being rewritten) so the calibration can be
+measured on its own; ``tests/calibration/test_damper.py`` cross-checks it against
+``synth.design.criteria``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Sequence
+
+import numpy as np
+from scipy.optimize import brentq, minimize_scalar
+
+from synth.calibration import targets as T
+
+SIGMA = 1e-3          # rule (a) margin, 1/s (spec)
+TAU = 0.05            # rule (b) allowance, 1/s (spec)
+OSCILLATORY = 1.0     # |Im λ| threshold of rules (a)/(b), rad/s
+JT_THRESHOLD = 4.0    # J_t considers modes with Im λ above this, rad/s
+GAMMA = 16.0          # J_f's Nyquist-distance weight (spec)
+NOMINAL = 6.944
+WOBBLE_MIN = 35.0     # rad/s: above this an edge mode is called wobble
+WEAVE_MIN = 5.0       # rad/s: below this it is the low-speed weave / upper-body mode
+
+
+def mode_name(omega: float) -> str:
+    if omega > WOBBLE_MIN:
+        return "wobble"
+    return "weave" if omega > WEAVE_MIN else "low-speed weave/upper body"
+
+
+class DamperLoop:
+    """Closed loops T = −c sδ of a list of linear models (batched eigenvalues)."""
+
+    def __init__(self, models: Sequence, keys: Sequence[tuple[float, float]]):
+        self.keys = [tuple(map(float, k)) for k in keys]
+        A, b, ca = [], [], []
+        for m in models:
+            Am, bm, cm = T.steer_maps(m)
+            A.append(Am)
+            b.append(bm)
+            ca.append(cm @ Am)
+        self.A, self.b, self.ca = np.array(A), np.array(b), np.array(ca)
+        self.models = list(models)
+
+    def eigenvalues(self, c: float) -> np.ndarray:
+        return np.linalg.eigvals(self.A - c * self.b[:, :, None] * self.ca[:, None, :])
+
+    def abscissa(self, c: float) -> tuple[float, int, complex]:
+        """Largest Re λ over |Im λ| > 1 rad/s, its trim index and eigenvalue."""
+        ev = self.eigenvalues(c)
+        re = np.where(np.abs(ev.imag) > OSCILLATORY, ev.real, -np.inf)
+        i, j = np.unravel_index(int(np.argmax(re)), re.shape)
+        return float(re[i, j]), int(i), complex(ev[i, j])
+
+    def slow_abscissae(self, c: float) -> np.ndarray:
+        """Per trim, the largest Re λ over |Im λ| ≤ 1 rad/s (rule (b))."""
+        ev = self.eigenvalues(c)
+        return np.where(np.abs(ev.imag) <= OSCILLATORY, ev.real, -np.inf).max(axis=1)
+
+    def jt(self, c: float) -> tuple[float, int, complex]:
+        ev = self.eigenvalues(c)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = np.where(ev.real < 0, ev.imag / -ev.real, np.inf)
+        t = np.where(ev.imag > JT_THRESHOLD, t, -np.inf)
+        i, j = np.unravel_index(int(np.argmax(t)), t.shape)
+        return float(t[i, j]), int(i), complex(ev[i, j])
+
+
+def _argmin_1d(f, lo: float, hi: float, n: int = 41) -> float:
+    cs = np.linspace(lo, hi, n)
+    vals = [f(c) for c in cs]
+    k = int(np.argmin(vals))
+    a, b = cs[max(k - 1, 0)], cs[min(k + 1, n - 1)]
+    r = minimize_scalar(f, bounds=(a, b), method="bounded", options={"xatol": 1e-6})
+    return float(r.x) if r.fun <= vals[k] else float(cs[k])
+
+
+def band(loop: DamperLoop, nominal: float = NOMINAL, sigma: float = SIGMA,
+         lo: float = 0.2, hi: float = 80.0) -> dict[str, Any]:
+    """The stable band containing ``nominal`` (or the stable interval nearest it)."""
+    f = lambda c: loop.abscissa(c)[0] + sigma  # noqa: E731
+    cs = np.unique(np.concatenate([np.geomspace(lo, hi, 60), [nominal]]))
+    stable = np.array([f(c) <= 0 for c in cs])
+    out: dict[str, Any] = {"sigma": sigma}
+    if not stable.any():
+        return {**out, "low": math.nan, "high": math.nan}
+    k = int(np.argmin(np.where(stable, np.abs(np.log(cs / nominal)), np.inf)))
+    i = j = k
+    while i > 0 and stable[i - 1]:
+        i -= 1
+    while j < len(cs) - 1 and stable[j + 1]:
+        j += 1
+    for name, inside, outside, step in (("low", i, i - 1, 0.999), ("high", j, j + 1, 1.001)):
+        if outside < 0 or outside >= len(cs):
+            out[name] = float(cs[inside])
+            out[name + "_edge"] = None
+            continue
+        c = brentq(f, cs[outside], cs[inside], xtol=1e-6)
+        _, m, lam = loop.abscissa(c * step)
+        roll, speed = loop.keys[m]
+        out[name] = float(c)
+        out[name + "_edge"] = {"roll_deg": roll, "speed": speed, "omega": abs(lam.imag),
+                               "mode": mode_name(abs(lam.imag))}
+    # rule (b) at both ends, against the nominal damper at the same trims
+    rho = loop.slow_abscissae(nominal)
+    limit = np.maximum(0.0, rho) + TAU
+    out["rule_b_margin"] = float(min((limit - loop.slow_abscissae(out[e])).min() for e in ("low", "high")))
+    return out
+
+
+def jt_optimum(loop: DamperLoop, lo: float, hi: float) -> dict[str, Any]:
+    c = _argmin_1d(lambda x: loop.jt(x)[0], lo, hi)
+    J, m, lam = loop.jt(c)
+    roll, speed = loop.keys[m]
+    return {"c": c, "J": J, "zeta": -lam.real / abs(lam), "roll_deg": roll, "speed": speed,
+            "omega": lam.imag, "mode": mode_name(lam.imag)}
+
+
+def jf_value(fr, c: float, gamma: float = GAMMA) -> tuple[float, int, int]:
+    d = 1.0 + 1j * fr.omega[None, :] * c * fr.G
+    F = np.maximum(np.abs(fr.P11 / d), gamma / np.abs(d))
+    i, j = np.unravel_index(int(np.argmax(F)), F.shape)
+    return float(F[i, j]), int(i), int(j)
+
+
+def jf_optimum(fr, lo: float, hi: float) -> dict[str, Any]:
+    c = _argmin_1d(lambda x: jf_value(fr, x)[0], lo, hi)
+    J, m, j = jf_value(fr, c)
+    return {"c": c, "J": J, "roll_deg": float(fr.roll_deg[m]), "speed": float(fr.speed[m]),
+            "omega": float(fr.omega[j])}
+
+
+def characteristics(grid, fr=None) -> dict[str, Any]:
+    """Band, edges, J_t and J_f optima of the damper on a :class:`~synth.lti.ModelGrid`
+    (``fr``: its responses on the design frequencies, computed if not given).  The
+    optima are searched inside the band: stability is a hard constraint of both criteria)."""
+    from synth.lti import FrequencyResponseSet, design_frequencies
+
+    keys = list(zip(map(float, grid.roll_deg), map(float, grid.speed)))
+    loop = DamperLoop([grid.model(i) for i in range(len(grid))], keys)
+    b = band(loop)
+    out: dict[str, Any] = {"band": b}
+    ok = math.isfinite(b["low"]) and math.isfinite(b["high"])
+    out["jt"] = jt_optimum(loop, b["low"], b["high"]) if ok else None
+    fr = FrequencyResponseSet.from_grid(grid, design_frequencies()) if fr is None else fr
+    lo, hi = b["low"], b["high"]
+    out["jf"] = jf_optimum(fr, lo, hi) if ok else None
+    return out
+
+
+def target_values(ch: dict[str, Any]) -> dict[str, float]:
+    """The calibration-target values (:data:`synth.calibration.measure.TARGETS`) of
+    :func:`characteristics`."""
+    b, jt, jf = ch["band"], ch.get("jt"), ch.get("jf")
+    nan = math.nan
+    out = {"damper_band_low": b["low"], "damper_band_high": b["high"]}
+    for end, mode in (("low", "wobble"), ("high", "weave")):
+        e = b.get(end + "_edge")
+        out[f"damper_{end}_edge_roll"] = e["roll_deg"] if e else nan
+        out[f"damper_{end}_edge_speed"] = e["speed"] if e else nan
+        out[f"damper_{end}_edge_frequency"] = e["omega"] if e else nan
+        out[f"damper_{end}_edge_is_{mode}"] = float(e["mode"] == mode) if e else nan
+    out["damper_rule_b_margin"] = b.get("rule_b_margin", nan)
+    for name, r in (("jt", jt), ("jf", jf)):
+        out[f"damper_{name}_optimum_c"] = r["c"] if r else nan
+        out[f"damper_{name}_optimum_J"] = r["J"] if r else nan
+        out[f"damper_{name}_worst_roll"] = r["roll_deg"] if r else nan
+        out[f"damper_{name}_worst_speed"] = r["speed"] if r else nan
+        out[f"damper_{name}_worst_frequency"] = r["omega"] if r else nan
+    out["damper_jt_worst_zeta"] = jt["zeta"] if jt else nan
+    return out
