@@ -19,8 +19,10 @@ the linkage (motion) ratio 2.2 (a public estimate) to give wheel rates; the mode
 p12–p13 is placed vertically above the rear axle so its motion ratio is 1 and the wheel
 rates go into it directly.  Unit damping: the mean of bump and rebound (a linear model).
 
-Upper-body restraint: stiffness ``k = I_joint (2π·11.7 Hz)²`` with ``I_joint`` the
-upper-body roll inertia about the lean joint p9 (:func:`lean_stiffness`).
+Upper-body restraint: stiffness ``k = I_joint (2π f)²`` with ``I_joint`` the upper-body
+roll inertia about the lean joint p9 (:func:`lean_stiffness`) and ``f`` the estimated
+restraint frequency ``compliances.rider_upper_body_lean_restraint_frequency_Hz`` (starting
+estimate: the secondary quote 11.7 Hz of the facts file; the spec makes it an estimate).
 
 Tyre relaxation: the three coefficients ``(c1, c2, c3)`` of each tyre (thesis Table 9.5)
 are read as the plant reads them (:meth:`synth.plant.tyres.MagicFormulaMC.relaxation_length`,
@@ -353,10 +355,15 @@ def _entries() -> list[Entry]:
     add("suspension.static_rear_wheel_load_N", 0.0, "estimated", _EST, "computed from the CoM positions")
 
     # ---- compliances
-    lean_k = lean_stiffness(m_upper, 1.3, p9, p10, rider["upper_body_lean_restraint_natural_frequency_Hz"])
+    lean_hz = rider["upper_body_lean_restraint_natural_frequency_Hz"]
+    lean_k = lean_stiffness(m_upper, 1.3, p9, p10, lean_hz)
     lean_i = 1.3 + m_upper * (p10[1] - p9[1]) ** 2
-    add("compliances.rider_upper_body_lean_stiffness_Nm_per_rad", lean_k, "known", _THESIS,
-        "11.7 Hz natural frequency with the upper-body roll inertia about the hip joint (computed)")
+    add("compliances.rider_upper_body_lean_restraint_frequency_Hz", lean_hz, "estimated", _THESIS,
+        "11.7 Hz is a secondary quote, not the study (spec: the study's low-frequency upper-body "
+        "mode wins where they disagree); softer restraints down to ~1.5 Hz are a relaxed rider",
+        (1.5, 12.0))
+    add("compliances.rider_upper_body_lean_stiffness_Nm_per_rad", lean_k, "estimated", _EST,
+        "lean restraint frequency with the upper-body roll inertia about the hip joint (computed)")
     add("compliances.rider_upper_body_lean_damping_Nms_per_rad", 0.25 * 2 * math.sqrt(lean_k * lean_i),
         "estimated", _EST, "damping ratio 0.25 of the lean restraint (sl2001's ratio)",
         (0.05 * 2 * math.sqrt(lean_k * lean_i), 0.6 * 2 * math.sqrt(lean_k * lean_i)))
@@ -457,7 +464,8 @@ DERIVED_PATHS = (
 
 def update_derived(layout: dict[str, Any], gravity: float = 9.81) -> None:
     """Recompute the derived values in place: static loads, preloads that centre the
-    suspension at the static load, the lean stiffness from 11.7 Hz, and the diametral
+    suspension at the static load, the lean stiffness from the layout's restraint
+    frequency (default the facts' 11.7 Hz), and the diametral
     wheel inertias (half the spin inertias)."""
     front, rear = static_loads(layout, gravity)
     m = layout["masses_kg"]
@@ -473,10 +481,13 @@ def update_derived(layout: dict[str, Any], gravity: float = 9.81) -> None:
     wheel_x = pts["p7_rear_wheel_centre"][0]
     sus["rear_spring_preload_N"] = ((rear - m["rear_wheel_Mrw"] * gravity) * (pivot_x - wheel_x)
                                     / (pivot_x - spring_x))
-    facts = read_json(FACTS_SOURCE)["measured_values_of_the_study_machine"]["rider"]
+    comp = layout["compliances"]
+    hz = comp.get("rider_upper_body_lean_restraint_frequency_Hz")
+    if hz is None:   # files written before the restraint frequency was an estimated value
+        hz = read_json(FACTS_SOURCE)["measured_values_of_the_study_machine"]["rider"][
+            "upper_body_lean_restraint_natural_frequency_Hz"]
     inertia_joint = lean_inertia_about_joint(layout)
-    layout["compliances"]["rider_upper_body_lean_stiffness_Nm_per_rad"] = (
-        inertia_joint * (2 * math.pi * facts["upper_body_lean_restraint_natural_frequency_Hz"]) ** 2)
+    comp["rider_upper_body_lean_stiffness_Nm_per_rad"] = inertia_joint * (2 * math.pi * hz) ** 2
     inert = layout["inertias_kgm2"]
     inert["front_wheel_diametral_Ixx"] = 0.5 * inert["front_wheel_spin_Iyy"]
     inert["rear_wheel_diametral_Ixx"] = 0.5 * inert["rear_wheel_spin_Iyy"]

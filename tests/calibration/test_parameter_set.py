@@ -67,10 +67,14 @@ def test_known_values_from_the_facts(layout):
     bike = (m["main_frame_Mmain"] - 72.0 * 0.38 + m["front_steer_body_Mff_str"]
             + m["front_suspension_body_Mff_sus"] + m["front_wheel_Mfw"] + m["rear_wheel_Mrw"])
     assert bike == pytest.approx(205.0)
-    # upper-body restraint: 11.7 Hz with the roll inertia about the joint
+    # upper-body restraint: the layout's (estimated) restraint frequency with the roll
+    # inertia about the joint; its starting estimate is the facts' secondary quote 11.7 Hz
     k = layout["compliances"]["rider_upper_body_lean_stiffness_Nm_per_rad"]
     f = math.sqrt(k / ps.lean_inertia_about_joint(layout)) / (2 * math.pi)
-    assert f == pytest.approx(rider["upper_body_lean_restraint_natural_frequency_Hz"])
+    assert f == pytest.approx(layout["compliances"]["rider_upper_body_lean_restraint_frequency_Hz"])
+    info = layout["provenance"]["compliances.rider_upper_body_lean_restraint_frequency_Hz"]
+    assert info["status"] != "known"
+    assert info.get("starting_estimate", 11.7) == pytest.approx(rider["upper_body_lean_restraint_natural_frequency_Hz"])
     # rear unit rates divided by the linkage ratio squared
     unit = facts["measured_values_of_the_study_machine"]["rear_suspension_unit"]
     ratio = layout["suspension"]["linkage_ratio"]
