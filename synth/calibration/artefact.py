@@ -15,6 +15,11 @@ Files (all ``np.savez_compressed``, float64, no pickles):
 
 ``load_default_plant()`` of :mod:`synth.design.plant_source` reads the first file with
 ``ModelGrid.load`` and picks up the ``.fr.npz`` sibling.
+
+Versions (:data:`VERSIONS`): the default files hold plant ``v2`` (issue 18: calibrated
+on the study's damper-only results); ``plant_gsxr1000_v1.npz`` (+ ``.fr.npz``) is the
+previous plant, built from ``gsxr1000_v1_params.json``, loadable as
+``load_artefact("gsxr1000_v1")`` for comparison.
 """
 
 from __future__ import annotations
@@ -33,6 +38,15 @@ from synth.lti import PAPER_ROLLS_DEG, PAPER_SPEEDS, FrequencyResponseSet, Model
 SCHEMA = "plant_gsxr1000/1"
 GRID_FILE = "plant_gsxr1000.npz"
 STRAIGHT_FILE = "plant_gsxr1000_straight.npz"
+#: Version of the plant the default files hold (written into their metadata).
+CURRENT_VERSION = "v2"
+#: Plants loadable by name: the default files are the current version; earlier versions
+#: stay in the package beside their parameter file for comparison (Ω grid + responses).
+VERSIONS = {
+    "gsxr1000": (GRID_FILE, ps.PARAMETER_FILE),
+    f"gsxr1000_{CURRENT_VERSION}": (GRID_FILE, ps.PARAMETER_FILE),
+    "gsxr1000_v1": ("plant_gsxr1000_v1.npz", "gsxr1000_v1_params.json"),
+}
 STRAIGHT_SPEEDS = tuple(float(v) for v in np.arange(5.0, 85.1, 2.5))
 
 
@@ -98,7 +112,8 @@ def build_artefact(folder: Path | None = None, rolls: Sequence[float] = PAPER_RO
     out = {}
     for name, r, v in ((GRID_FILE, rolls, speeds), (STRAIGHT_FILE, (0.0,), STRAIGHT_SPEEDS)):
         grid, trims, unreachable = build_points(params, r, v)
-        extra = {"schema": SCHEMA, "parameter_file": ps.PARAMETER_FILE, "parameter_hash": parameter_hash(),
+        extra = {"schema": SCHEMA, "plant_version": CURRENT_VERSION,
+                 "parameter_file": ps.PARAMETER_FILE, "parameter_hash": parameter_hash(),
                  "rolls_deg": list(map(float, r)), "speeds": list(map(float, v)),
                  "models": len(grid), "requested": len(r) * len(v), "unreachable": len(unreachable)}
         save_grid(folder / name, grid, trims, unreachable, extra)
@@ -107,12 +122,16 @@ def build_artefact(folder: Path | None = None, rolls: Sequence[float] = PAPER_RO
 
 
 def load_artefact(name: str = GRID_FILE) -> tuple[ModelGrid, FrequencyResponseSet, dict[str, Any]]:
-    """(grid, design-frequency responses, metadata incl. trims and unreachable points)."""
-    path = ps.data_file(name)
+    """(grid, design-frequency responses, metadata incl. trims and unreachable points).
+
+    ``name``: a file of ``synth/data`` or a plant name of :data:`VERSIONS`
+    (``"gsxr1000"`` = the current version, ``"gsxr1000_v1"`` the previous one)."""
+    path = ps.data_file(VERSIONS[name][0] if name in VERSIONS else name)
     grid = ModelGrid.load(path)
     fr = FrequencyResponseSet.load(path.with_name(path.stem + ".fr.npz"))
     with np.load(path, allow_pickle=False) as z:
         meta = json.loads(str(z["artefact"]))
         meta["trims"] = json.loads(str(z["trims"]))
         meta["unreachable_points"] = json.loads(str(z["unreachable"]))
+    meta.setdefault("plant_version", "v1")     # files written before versions were recorded
     return grid, fr, meta
