@@ -42,14 +42,15 @@ def test_straight_running_is_symmetric_no_road_forcing(at75):
 def test_weave_is_found_at_every_straight_running_speed_above_the_low_speed_branch():
     # 20-40 m/s: the plant's namer has called the weave "wobble"; the pick must still find
     # it, and the track must be one smooth branch: frequency (rad/s) rising with speed in
-    # steps < 25 % per 5 m/s (the measured steepest is 23 %, 20 -> 25 m/s)
+    # steps < 35 % per 5 m/s (the measured steepest is 30 %, 20 -> 25 m/s, on plant v2;
+    # 23 % on v1: a mode jump would be a factor, not a third)
     speeds = np.arange(20.0, 85.1, 5.0)
     sweep = PlantEvaluator(ps.parameters_of()).straight(speeds)
     track = T.track([s.modes for s in sweep], T.weave)
     assert np.all(np.isfinite(track.real))
     f = np.abs(track.imag)
     assert np.all((f > 10.0) & (f < T.WOBBLE_BAND[0]))
-    assert np.all(np.diff(f) > 0) and np.all(np.diff(f) < 0.25 * f[:-1])
+    assert np.all(np.diff(f) > 0) and np.all(np.diff(f) < 0.35 * f[:-1])
 
 
 def test_upper_body_crossing_is_where_the_mode_is_marginal():

@@ -37,6 +37,13 @@ def gsxr1000():
     return Plant("gsxr1000_params")
 
 
+@pytest.fixture(scope="module")
+def gsxr1000_v1():
+    """The previous shipped machine (plant v1, gsxr1000_v1_params.json): the namer's
+    measured worst cases and surveyed eigenvalues below were taken on it."""
+    return Plant("gsxr1000_v1_params")
+
+
 def check_names(modes, where):
     """The naming rules every model must satisfy (see synth.plant.modes)."""
     wobble, weave = _named(modes, "wobble"), _named(modes, "weave")
@@ -106,7 +113,7 @@ def test_gsxr1000_names_on_the_shipped_grid(gsxr1000_grid):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("plant_name, limit", [("sl2001", 0.16), ("gsxr1000", 0.15)])
+@pytest.mark.parametrize("plant_name, limit", [("sl2001", 0.16), ("gsxr1000_v1", 0.15)])
 def test_names_over_the_whole_grid_and_beyond(request, plant_name, limit):
     """Ω plus the 48 and 50 deg rows (630 trims, ~20 s CPU each): the rules hold at every
     trim, and the wobble's frequency steps between neighbouring trims stay below the
@@ -128,7 +135,7 @@ def test_names_over_the_whole_grid_and_beyond(request, plant_name, limit):
 @pytest.mark.parametrize("plant_name, roll, speed, eigenvalue", [
     # The previous kinetic-energy namer called these wobbles "pitch" (found by a survey of
     # both parameter sets over Ω; steer share 0.34 and 0.19 against pitch 0.11 and 0.24).
-    ("gsxr1000", 30.0, 15.0, -0.489 + 47.734j),
+    ("gsxr1000_v1", 30.0, 15.0, -0.489 + 47.734j),
     ("sl2001", 36.0, 7.0, 0.816 + 38.056j),
 ])
 def test_wobble_coupled_with_pitch_is_named_wobble(request, plant_name, roll, speed, eigenvalue):

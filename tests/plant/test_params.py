@@ -96,9 +96,13 @@ def test_parameter_file_gives_the_shipped_machine():
     from synth.design.plant_source import load_default_plant
     from synth.plant import Plant
 
+    from synth.calibration import parameter_set as ps
+
     p = load_parameters("gsxr1000_params")
-    assert p.front.tyre.relaxation_coefficients[0] == pytest.approx(8.633e-06 * 1.191657624143943, rel=1e-12)
-    assert p.rear.tyre.relaxation_coefficients[0] == pytest.approx(9.694e-06 * 0.550000061942325, rel=1e-12)
+    scale = ps.load_layout()["tyres_motorcycle_magic_formula"]["relaxation_scale"]
+    assert p.front.tyre.relaxation_coefficients[0] == pytest.approx(8.633e-06 * scale["front"], rel=1e-12)
+    assert p.rear.tyre.relaxation_coefficients[0] == pytest.approx(9.694e-06 * scale["rear"], rel=1e-12)
+    assert scale != {"front": 1.0, "rear": 1.0}
     grid = load_default_plant()
     plant = Plant(p)
     assert plant.version == grid.version

@@ -1,0 +1,95 @@
+"""The pure damper on the shipped plant: band, edges and optima (known answers), and the
+damper code checked against synth.design's criteria and against a closed-form loop."""
+
+import math
+
+import numpy as np
+import pytest
+
+from synth.calibration import artefact as art
+from synth.calibration import damper as D
+from synth.lti import LinearModel, ModelGrid
+
+
+def _steer_model(inertia, stiffness, negative_damping, roll=0.0, speed=10.0):
+    A = np.array([[0.0, 1.0], [-stiffness / inertia, negative_damping / inertia]])
+    B = np.array([[0.0, 0.0, 0.0], [1.0 / inertia, 0.0, 0.0]])
+    C = np.array([[1.0, 0.0]])
+    return LinearModel(A=A, B=B, C=C, D=np.zeros((1, 3)), roll_deg=roll, speed=speed, wheelbase=1.4)
+
+
+def test_band_of_two_steer_modes_in_closed_form():
+    # I s² + (c − n) s + k with σ: stable iff (c − n)/(2I) ≥ σ, i.e. c ≥ n + 2Iσ
+    models = [_steer_model(0.5, 800.0, 3.0), _steer_model(0.5, 800.0, 5.0, roll=9.0)]
+    loop = D.DamperLoop(models, [(0.0, 10.0), (9.0, 10.0)])
+    b = D.band(loop)
+    assert b["low"] == pytest.approx(5.0 + 2 * 0.5 * D.SIGMA, abs=1e-5)
+    assert b["low_edge"]["roll_deg"] == 9.0 and b["low_edge"]["omega"] == pytest.approx(40.0, rel=1e-3)
+    assert b["low_edge"]["mode"] == "wobble"
+    assert b["high_edge"] is None          # no upper end in the scan: the scan's limit
+
+
+@pytest.fixture(scope="module")
+def shipped():
+    grid, fr, meta = art.load_artefact(art.GRID_FILE)
+    return grid, fr, D.characteristics(grid, fr)
+
+
+def test_damper_code_agrees_with_the_design_criteria(shipped):
+    from synth.design.criteria import jf_from_response, jt
+
+    grid, fr, ch = shipped
+    for c in (ch["band"]["low"] * 1.01, ch["jt"]["c"], ch["jf"]["c"]):
+        ours = D.jf_value(fr, c)[0]
+        theirs = jf_from_response(np.full(fr.omega.shape, c, dtype=complex), fr).J
+        assert ours == pytest.approx(theirs, rel=1e-9)
+    c = ch["jt"]["c"]
+    loop = D.DamperLoop([grid.model(i) for i in range(len(grid))],
+                        list(zip(grid.roll_deg, grid.speed)))
+    assert loop.jt(c)[0] == pytest.approx(jt(grid, np.array([c]), np.array([1.0])).J, rel=1e-6)
+
+
+def test_band_ends_are_where_the_margin_is_crossed(shipped):
+    grid, _, ch = shipped
+    loop = D.DamperLoop([grid.model(i) for i in range(len(grid))], list(zip(grid.roll_deg, grid.speed)))
+    for end, step in (("low", 0.995), ("high", 1.005)):
+        c = ch["band"][end]
+        assert loop.abscissa(c / step)[0] <= -D.SIGMA + 1e-6     # inside: rule (a) holds
+        assert loop.abscissa(c * step)[0] > -D.SIGMA              # outside: it fails
+    assert ch["band"]["rule_b_margin"] > 0                     # rule (b) does not bind
+
+
+# ---- known answers on the shipped plant (study: spec, "The study's damper-only results");
+# the tolerances are the ones this plant reaches (see the calibration report), tight enough
+# that a plant regression fails them.
+STUDY = {"low": 6.1328, "high": 9.1992, "jt_c": 7.2526, "jt_J": 112.99, "jf_c": 8.0695, "jf_J": 109.84}
+REACHED = {"low": 0.05, "high": 0.05, "jt_c": 0.10, "jt_J": 0.25, "jf_c": 0.10, "jf_J": 0.25}
+
+
+def test_known_answer_damper_band(shipped):
+    _, _, ch = shipped
+    b = ch["band"]
+    assert b["low"] == pytest.approx(STUDY["low"], rel=REACHED["low"])
+    assert b["high"] == pytest.approx(STUDY["high"], rel=REACHED["high"])
+    assert D.NOMINAL > b["low"] and D.NOMINAL < b["high"]
+    assert b["low_edge"]["mode"] == "wobble"
+
+
+def test_known_answer_damper_optima(shipped):
+    _, _, ch = shipped
+    jt, jf = ch["jt"], ch["jf"]
+    assert jt["c"] == pytest.approx(STUDY["jt_c"], rel=REACHED["jt_c"])
+    assert jt["J"] == pytest.approx(STUDY["jt_J"], rel=REACHED["jt_J"])
+    assert jf["c"] == pytest.approx(STUDY["jf_c"], rel=REACHED["jf_c"])
+    assert jf["J"] == pytest.approx(STUDY["jf_J"], rel=REACHED["jf_J"])
+    # the J_t-optimal damper barely holds high-roll wobble (study: 45 deg, 11 m/s, ζ ≈ 0.009)
+    assert jt["roll_deg"] >= 39.0 and jt["mode"] == "wobble" and jt["zeta"] < 0.02
+
+
+def test_previous_plant_stays_loadable_by_name():
+    grid, fr, meta = art.load_artefact("gsxr1000_v1")
+    assert len(grid) == 560 and meta["plant_version"] == "v1"
+    current = art.load_artefact("gsxr1000")[2]
+    assert current["plant_version"] == art.CURRENT_VERSION != "v1"
+    assert meta["parameter_hash"] == art.parameter_hash(
+        __import__("synth.calibration.parameter_set", fromlist=["x"]).data_file(art.VERSIONS["gsxr1000_v1"][1]))
