@@ -46,6 +46,23 @@ FREE_PARAMETERS = (
     "points_m.p1_aerodynamic_centre_of_pressure.z",
     "compliances.rider_upper_body_lean_damping_Nms_per_rad",
 )
+#: Estimated values fitted since plant v2 (issue 18) to the study's damper-only results
+#: (:func:`synth.calibration.damper_fit.damper_residuals`), with the stiff restraint.
+DAMPER_FIT_PARAMETERS = (
+    "tyres_motorcycle_magic_formula.relaxation_scale.front",
+    "tyres_motorcycle_magic_formula.relaxation_scale.rear",
+    "compliances.frame_twist_stiffness_Nm_per_rad",
+    "compliances.frame_twist_damping_Nms_per_rad",
+    "inertias_kgm2.front_steer_body.Izz",
+    "inertias_kgm2.front_steer_body.Ixx",
+    "inertias_kgm2.front_wheel_spin_Iyy",
+    "points_m.p8_centre_of_mass_main_frame.z",
+    "points_m.p8_centre_of_mass_main_frame.x",
+    "inertias_kgm2.main_frame.Ixx",
+    "inertias_kgm2.main_frame.Izz",
+    "inertias_kgm2.rear_wheel_spin_Iyy",
+    "compliances.rider_upper_body_lean_damping_Nms_per_rad",
+)
 #: Finite-difference step in normalised coordinates.
 STEP = 0.02
 
@@ -164,14 +181,14 @@ class _Problem:
 
 
 def calibrate(layout: dict[str, Any], paths: Sequence[str] = FREE_PARAMETERS, max_evaluations: int = 20,
-              workers: int | None = None, verbose: bool = False) -> CalibrationResult:
+              workers: int | None = None, verbose: bool = False, function=residuals_of) -> CalibrationResult:
     """Fit ``paths`` of ``layout`` (starting from its values) to :data:`TARGETS`.
 
     ``max_evaluations`` bounds the optimiser's residual evaluations (each Jacobian costs
     ``len(paths)`` more, run on ``workers`` processes, default ``min(2, cpu count)``).
     """
     workers = workers or min(2, os.cpu_count() or 1)
-    problem = _Problem(layout, paths, workers, verbose)
+    problem = _Problem(layout, paths, workers, verbose, function)
     try:
         start = np.array([ps.get_path(layout, p) for p in paths], dtype=float)
         u0 = (start - problem.bounds[:, 0]) / problem.span
@@ -189,19 +206,19 @@ def calibrate(layout: dict[str, Any], paths: Sequence[str] = FREE_PARAMETERS, ma
 
 def multistart(layout: dict[str, Any], paths: Sequence[str] = FREE_PARAMETERS, starts: int = 1,
                seed: int = 0, max_evaluations: int = 20, workers: int | None = None,
-               verbose: bool = False) -> CalibrationResult:
+               verbose: bool = False, function=residuals_of) -> CalibrationResult:
     """:func:`calibrate` from the layout's values and from ``starts − 1`` Latin-hypercube
     points of the bounds (fixed ``seed``); the result with the lowest fitted cost wins
     (its ``start`` is the layout's values, so provenance keeps the estimates)."""
     from scipy.stats import qmc
 
-    best = calibrate(layout, paths, max_evaluations, workers, verbose)
+    best = calibrate(layout, paths, max_evaluations, workers, verbose, function)
     bounds = bounds_of(layout, paths)
     if starts > 1:
         sample = qmc.LatinHypercube(d=len(paths), seed=seed).random(starts - 1)
         for u in sample:
             trial_layout = apply(layout, paths, bounds[:, 0] + u * (bounds[:, 1] - bounds[:, 0]))
-            trial = calibrate(trial_layout, paths, max_evaluations, workers, verbose)
+            trial = calibrate(trial_layout, paths, max_evaluations, workers, verbose, function)
             if 0.5 * trial.residuals_fitted @ trial.residuals_fitted < 0.5 * best.residuals_fitted @ best.residuals_fitted:
                 trial.start, trial.residuals_start = best.start, best.residuals_start
                 trial.message = f"best of {starts} starts (Latin hypercube, seed {seed}): {trial.message}"

@@ -30,6 +30,9 @@ def register_cli(subparsers: argparse._SubParsersAction) -> None:
     cal.add_argument("--starts", type=int, default=1,
                      help="optimiser starts: the file's values plus STARTS-1 Latin-hypercube points (seed 0)")
     cal.add_argument("--output", default=None, help="report folder (default reports/calibration)")
+    cal.add_argument("--objective", choices=("damper", "published"), default="damper",
+                     help="damper: the study's damper-only results (band, edges, J_t optimum; plant v2, "
+                          "default); published: the published characteristics (plant v1's objective)")
     cal.add_argument("--no-sensitivities", action="store_true", help="skip the identifiability Jacobian")
     cal.add_argument("--workers", type=int, default=2, help="processes for Jacobians (default 2)")
     add_json_flag(cal)
@@ -55,15 +58,22 @@ def calibrate_command(args: argparse.Namespace) -> dict:
     if not args.report:
         from synth.calibration.calibrate import calibrated_layout, multistart
 
+        from synth.calibration.calibrate import DAMPER_FIT_PARAMETERS, FREE_PARAMETERS, residuals_of
+        from synth.calibration.damper_fit import damper_residuals
+
         layout = ps.load_layout()
-        result = multistart(layout, starts=args.starts, max_evaluations=args.max_evaluations,
-                            workers=args.workers, verbose=not args.json)
+        damper = getattr(args, "objective", "damper") == "damper"
+        result = multistart(layout, DAMPER_FIT_PARAMETERS if damper else FREE_PARAMETERS, starts=args.starts,
+                            max_evaluations=args.max_evaluations, workers=args.workers,
+                            verbose=not args.json, function=damper_residuals if damper else residuals_of)
         fitted = calibrated_layout(layout, result)
         fitted["calibration"] = {
             "method": "scipy.optimize.least_squares (trf, box bounds, normalised coordinates, forward-"
                       "difference Jacobian with 2 % steps); command: synth plant calibrate",
-            "residuals": "synth.calibration.measure.fit_residuals, straight running 5-85 m/s in 5 m/s steps "
-                         "and the nominal damper's closed loop on the feasibility subset of Omega",
+            "residuals": ("synth.calibration.damper_fit.damper_residuals (the study's damper-only results on "
+                          "a 55-trim subset of Omega)") if damper else (
+                          "synth.calibration.measure.fit_residuals, straight running 5-85 m/s in 5 m/s steps "
+                          "and the nominal damper's closed loop on the feasibility subset of Omega"),
             "fitted": list(result.paths), "residual_evaluations": result.evaluations,
             "cost_start": float(0.5 * result.residuals_start @ result.residuals_start),
             "cost_fitted": float(0.5 * result.residuals_fitted @ result.residuals_fitted),

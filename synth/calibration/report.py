@@ -122,7 +122,8 @@ def build_report(layout: dict[str, Any] | None = None, with_sensitivities: bool 
                    for t in trends],
         "fitted": [], "sensitivity": None,
     }
-    for path in FREE_PARAMETERS:
+    calibrated = [p for p, i in layout["provenance"].items() if i["status"] == "calibrated"]
+    for path in list(FREE_PARAMETERS) + [p for p in calibrated if p not in FREE_PARAMETERS]:
         info = layout["provenance"][path]
         out["fitted"].append({"path": path, "status": info["status"], "value": ps.get_path(layout, path),
                               "starting_estimate": info.get("starting_estimate"), "bounds": info.get("bounds")})
@@ -187,10 +188,13 @@ def markdown(report: dict[str, Any]) -> str:
         nums = json.dumps({k: v for k, v in t["numbers"].items() if k != "unreachable_trims"}, default=str)
         lines.append(f"| `{t['name']}` | {t['statement']} | {'yes' if t['holds'] else '**no**'} | {nums} |")
     lines += ["", "## Fitted values against their starting estimates", "",
-              "| value | status | fitted | starting estimate | bounds |", "|---|---|---|---|---|"]
+              "| value | status | fitted | starting estimate | bounds | at a bound (binding) |", "|---|---|---|---|---|---|"]
     for f in report["fitted"]:
+        b, v = f["bounds"], f["value"]
+        at = "—" if not b else ("lower" if abs(v - b[0]) <= 0.01 * (b[1] - b[0]) else
+                                "upper" if abs(v - b[1]) <= 0.01 * (b[1] - b[0]) else "no")
         lines.append(f"| `{f['path']}` | {f['status']} | {_fmt(f['value'], 5)} | {_fmt(f['starting_estimate'], 5)} "
-                     f"| {f['bounds']} |")
+                     f"| {f['bounds']} | {at} |")
     sens = report.get("sensitivity")
     if sens:
         lines += ["", "## Identifiability", "",

@@ -93,3 +93,17 @@ def test_previous_plant_stays_loadable_by_name():
     assert current["plant_version"] == art.CURRENT_VERSION != "v1"
     assert meta["parameter_hash"] == art.parameter_hash(
         __import__("synth.calibration.parameter_set", fromlist=["x"]).data_file(art.VERSIONS["gsxr1000_v1"][1]))
+
+
+def test_damper_fit_residuals_on_the_shipped_layout():
+    # the fit's subset sees the shipped plant's band to a few per cent of the full grid
+    from synth.calibration import damper_fit as F
+    from synth.calibration import parameter_set as ps
+
+    res = F.analyse(ps.load_layout())
+    r = F.residuals(res)
+    assert r.shape == (F.RESIDUALS,) and np.all(np.isfinite(r))
+    full = art.load_artefact(art.GRID_FILE)
+    ch = D.characteristics(full[0], full[1])
+    assert res["band_low"] == pytest.approx(ch["band"]["low"], rel=0.03)
+    assert res["band_high"] == pytest.approx(ch["band"]["high"], rel=0.03)
