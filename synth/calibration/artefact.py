@@ -18,7 +18,8 @@ Files (all ``np.savez_compressed``, float64, no pickles):
 
 Versions (:data:`VERSIONS`): the default files hold plant ``v2`` (issue 18: calibrated
 on the study's damper-only results); ``plant_gsxr1000_v1.npz`` (+ ``.fr.npz``) is the
-previous plant, built from ``gsxr1000_v1_params.json``, loadable as
+previous plant (its Ω grid only; the responses are recomputed on loading), built from
+``gsxr1000_v1_params.json``, loadable as
 ``load_artefact("gsxr1000_v1")`` for comparison.
 """
 
@@ -45,7 +46,7 @@ CURRENT_VERSION = "v2"
 VERSIONS = {
     "gsxr1000": (GRID_FILE, ps.PARAMETER_FILE),
     f"gsxr1000_{CURRENT_VERSION}": (GRID_FILE, ps.PARAMETER_FILE),
-    "gsxr1000_v1": ("plant_gsxr1000_v1.npz", "gsxr1000_v1_params.json"),
+    "gsxr1000_v1": ("plant_gsxr1000_v1.npz", "gsxr1000_v1_params.json"),   # no .fr.npz
 }
 STRAIGHT_SPEEDS = tuple(float(v) for v in np.arange(5.0, 85.1, 2.5))
 
@@ -128,7 +129,10 @@ def load_artefact(name: str = GRID_FILE) -> tuple[ModelGrid, FrequencyResponseSe
     (``"gsxr1000"`` = the current version, ``"gsxr1000_v1"`` the previous one)."""
     path = ps.data_file(VERSIONS[name][0] if name in VERSIONS else name)
     grid = ModelGrid.load(path)
-    fr = FrequencyResponseSet.load(path.with_name(path.stem + ".fr.npz"))
+    fr_path = path.with_name(path.stem + ".fr.npz")
+    # earlier versions ship without their responses (2.7 MB each): recomputed on loading
+    fr = (FrequencyResponseSet.load(fr_path) if fr_path.exists()
+          else FrequencyResponseSet.from_grid(grid, design_frequencies()))
     with np.load(path, allow_pickle=False) as z:
         meta = json.loads(str(z["artefact"]))
         meta["trims"] = json.loads(str(z["trims"]))

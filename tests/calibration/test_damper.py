@@ -63,7 +63,8 @@ def test_band_ends_are_where_the_margin_is_crossed(shipped):
 # the tolerances are the ones this plant reaches (see the calibration report), tight enough
 # that a plant regression fails them.
 STUDY = {"low": 6.1328, "high": 9.1992, "jt_c": 7.2526, "jt_J": 112.99, "jf_c": 8.0695, "jf_J": 109.84}
-REACHED = {"low": 0.05, "high": 0.05, "jt_c": 0.10, "jt_J": 0.25, "jf_c": 0.10, "jf_J": 0.25}
+# reached by plant v2: +1.9 %, +0.7 %, -1.1 %, -15 %, -1.8 %, -17 % ("done when": 5, 5, 10, 25, 10, 25 %)
+REACHED = {"low": 0.03, "high": 0.02, "jt_c": 0.02, "jt_J": 0.20, "jf_c": 0.03, "jf_J": 0.20}
 
 
 def test_known_answer_damper_band(shipped):
@@ -72,7 +73,11 @@ def test_known_answer_damper_band(shipped):
     assert b["low"] == pytest.approx(STUDY["low"], rel=REACHED["low"])
     assert b["high"] == pytest.approx(STUDY["high"], rel=REACHED["high"])
     assert D.NOMINAL > b["low"] and D.NOMINAL < b["high"]
-    assert b["low_edge"]["mode"] == "wobble"
+    assert b["low_edge"]["mode"] == "wobble" and b["low_edge"]["roll_deg"] >= 39.0
+    # above the band high-speed weave goes first, on the study's trim (0 deg, 75 m/s), 28.36 rad/s
+    high = b["high_edge"]
+    assert high["mode"] == "weave" and high["roll_deg"] <= 6.0 and high["speed"] >= 71.0
+    assert high["omega"] == pytest.approx(28.36, rel=0.10)
 
 
 def test_known_answer_damper_optima(shipped):
