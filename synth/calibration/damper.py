@@ -128,12 +128,30 @@ def band(loop: DamperLoop, nominal: float = NOMINAL, sigma: float = SIGMA,
     return out
 
 
+#: Relative distance in tan φ within which other trims are listed as ties of the J_t
+#: optimum (a minimax optimum of a 1-D problem has two active trims: the study's "weave
+#: similarly lightly damped" to the 0.009 wobble).
+TIE_RTOL = 2e-3
+
+
 def jt_optimum(loop: DamperLoop, lo: float, hi: float) -> dict[str, Any]:
     c = _argmin_1d(lambda x: loop.jt(x)[0], lo, hi)
     J, m, lam = loop.jt(c)
     roll, speed = loop.keys[m]
+    ev = loop.eigenvalues(c)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(ev.real < 0, ev.imag / -ev.real, np.inf)
+    t = np.where(ev.imag > JT_THRESHOLD, t, -np.inf)
+    per = t.max(axis=1)
+    ties = []
+    for i in np.flatnonzero(per >= J * (1 - TIE_RTOL)):
+        if i == m:
+            continue
+        w = float(ev[i, int(np.argmax(t[i]))].imag)
+        ties.append({"roll_deg": loop.keys[i][0], "speed": loop.keys[i][1], "omega": w,
+                     "mode": mode_name(w), "J": float(per[i])})
     return {"c": c, "J": J, "zeta": -lam.real / abs(lam), "roll_deg": roll, "speed": speed,
-            "omega": lam.imag, "mode": mode_name(lam.imag)}
+            "omega": lam.imag, "mode": mode_name(lam.imag), "ties": ties}
 
 
 def jf_value(fr, c: float, gamma: float = GAMMA) -> tuple[float, int, int]:

@@ -235,7 +235,9 @@ def _damper_md(report: dict[str, Any]) -> str:
     if jt:
         rows.append(f"| J_t optimum | c = 7.2526, J_t = 112.99 (ζ ≈ 0.009), wobble at (45 deg, 11 m/s), 54.56 rad/s "
                     f"| c = {jt['c']:.4f}, J_t = {jt['J']:.2f} (ζ = {jt['zeta']:.4f}), {jt['mode']} at "
-                    f"({_fmt(jt['roll_deg'])} deg, {_fmt(jt['speed'])} m/s), {jt['omega']:.2f} rad/s |")
+                    f"({_fmt(jt['roll_deg'])} deg, {_fmt(jt['speed'])} m/s), {jt['omega']:.2f} rad/s"
+                    + "".join(f"; tie: {t['mode']} at ({_fmt(t['roll_deg'])} deg, {_fmt(t['speed'])} m/s), "
+                              f"{t['omega']:.2f} rad/s" for t in jt.get("ties", [])) + " |")
     if jf:
         rows.append(f"| J_f optimum | c = 8.0695, J_f = 109.84 at (45 deg, 9 m/s), 52.97 rad/s "
                     f"| c = {jf['c']:.4f}, J_f = {jf['J']:.2f} at ({_fmt(jf['roll_deg'])} deg, "
