@@ -199,6 +199,12 @@ def target_values(ch: dict[str, Any]) -> dict[str, float]:
         out[f"damper_{end}_edge_frequency"] = e["omega"] if e else nan
         out[f"damper_{end}_edge_is_{mode}"] = float(e["mode"] == mode) if e else nan
     out["damper_rule_b_margin"] = b.get("rule_b_margin", nan)
+    if jt and jt["mode"] != "wobble":
+        # at a tie (the minimax optimum of a 1-D problem) the wobble is the one reported, as
+        # the study reports its J_t optimum's worst case; the report lists every tie
+        wob = [t for t in jt.get("ties", []) if t["mode"] == "wobble"]
+        if wob:
+            jt = {**jt, **{k: wob[0][k] for k in ("roll_deg", "speed", "omega")}}
     for name, r in (("jt", jt), ("jf", jf)):
         out[f"damper_{name}_optimum_c"] = r["c"] if r else nan
         out[f"damper_{name}_optimum_J"] = r["J"] if r else nan

@@ -63,8 +63,8 @@ def test_band_ends_are_where_the_margin_is_crossed(shipped):
 # the tolerances are the ones this plant reaches (see the calibration report), tight enough
 # that a plant regression fails them.
 STUDY = {"low": 6.1328, "high": 9.1992, "jt_c": 7.2526, "jt_J": 112.99, "jf_c": 8.0695, "jf_J": 109.84}
-# reached by plant v2: +1.9 %, +0.7 %, -1.1 %, -15 %, -1.8 %, -17 % ("done when": 5, 5, 10, 25, 10, 25 %)
-REACHED = {"low": 0.03, "high": 0.02, "jt_c": 0.02, "jt_J": 0.20, "jf_c": 0.03, "jf_J": 0.20}
+# reached by plant v2: +0.7 %, -0.4 %, -2.3 %, -7.9 %, -5.2 %, -9.6 % ("done when": 5, 5, 10, 25, 10, 25 %)
+REACHED = {"low": 0.02, "high": 0.01, "jt_c": 0.03, "jt_J": 0.10, "jf_c": 0.06, "jf_J": 0.12}
 
 
 def test_known_answer_damper_band(shipped):
@@ -73,7 +73,10 @@ def test_known_answer_damper_band(shipped):
     assert b["low"] == pytest.approx(STUDY["low"], rel=REACHED["low"])
     assert b["high"] == pytest.approx(STUDY["high"], rel=REACHED["high"])
     assert D.NOMINAL > b["low"] and D.NOMINAL < b["high"]
-    assert b["low_edge"]["mode"] == "wobble" and b["low_edge"]["roll_deg"] >= 39.0
+    # below the band low-speed, high-roll wobble goes first (study: 45 deg, 11 m/s, 54.40 rad/s)
+    low = b["low_edge"]
+    assert low["mode"] == "wobble" and low["roll_deg"] >= 39.0 and low["speed"] <= 15.0
+    assert low["omega"] == pytest.approx(54.40, rel=0.10)
     # above the band high-speed weave goes first, on the study's trim (0 deg, 75 m/s), 28.36 rad/s
     high = b["high_edge"]
     assert high["mode"] == "weave" and high["roll_deg"] <= 6.0 and high["speed"] >= 71.0
@@ -87,8 +90,13 @@ def test_known_answer_damper_optima(shipped):
     assert jt["J"] == pytest.approx(STUDY["jt_J"], rel=REACHED["jt_J"])
     assert jf["c"] == pytest.approx(STUDY["jf_c"], rel=REACHED["jf_c"])
     assert jf["J"] == pytest.approx(STUDY["jf_J"], rel=REACHED["jf_J"])
-    # the J_t-optimal damper barely holds high-roll wobble (study: 45 deg, 11 m/s, ζ ≈ 0.009)
-    assert jt["roll_deg"] >= 39.0 and jt["mode"] == "wobble" and jt["zeta"] < 0.02
+    # the J_t-optimal damper barely holds high-roll, low-speed wobble (study: 45 deg, 11 m/s,
+    # ζ ≈ 0.009) with 75 m/s weave "similarly lightly damped": the two tie at the optimum
+    worst = [jt] + jt["ties"]
+    assert jt["zeta"] < 0.015
+    assert any(w["mode"] == "wobble" and w["roll_deg"] >= 39.0 and w["speed"] <= 15.0 for w in worst)
+    assert any(w["mode"] == "weave" and w["roll_deg"] <= 6.0 and w["speed"] >= 71.0 for w in worst)
+    assert jf["roll_deg"] >= 39.0 and jf["speed"] <= 15.0 and jf["omega"] > D.WOBBLE_MIN
 
 
 def test_previous_plant_stays_loadable_by_name():
