@@ -35,6 +35,9 @@ ROLLS = (0.0, 15.0, 30.0, 39.0, 45.0)
 SPEEDS = (7.0, 9.0, 11.0, 13.0, 15.0, 21.0, 31.0, 41.0, 55.0, 71.0, 75.0)
 SCAN = np.geomspace(0.3, 40.0, 181)
 RESIDUALS = 10
+#: Weights of the residuals (plant v2's second fit): the lower edge on the study's trims
+#: (×2.5) and its frequency (×2) lead, A (not reachable near the fit, see the report) ×0.3.
+WEIGHTS = np.array([1.0, 1.0, 2.5, 1.0, 2.0, 1.0, 0.3, 0.3, 1.0, 1.0])
 
 
 def _near_low(k):
@@ -120,8 +123,9 @@ def residuals(res: dict[str, Any]) -> np.ndarray:
 
 
 def damper_residuals(layout: dict[str, Any]) -> np.ndarray:
-    """:func:`residuals` of :func:`analyse` (an impossible trim costs 10 per residual)."""
+    """:func:`residuals` of :func:`analyse` times :data:`WEIGHTS` (an impossible trim
+    costs 10 per residual)."""
     try:
-        return residuals(analyse(layout))
+        return residuals(analyse(layout)) * WEIGHTS
     except (SynthError, ValueError):
         return np.full(RESIDUALS, 10.0)
