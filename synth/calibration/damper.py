@@ -3,23 +3,24 @@
 The study's damper-only results (spec, "The study's damper-only results", its Tables 3–5
 row SC-1) are calibration targets; this module measures the same quantities on our plant:
 
-* the **stable band** of c: the interval containing the nominal damper 6.944 in which every
-  closed-loop eigenvalue with |Im λ| > 1 rad/s has Re λ ≤ −σ (spec rule (a), σ = 1e-3 1/s)
-  at every trim; each end is found by bisection (brentq, 1e-6 absolute) on the largest
-  real part, and its *edge* is the trim, eigenvalue and frequency that go unstable just
-  outside it (named by frequency: ``wobble`` above :data:`WOBBLE_MIN` rad/s, ``weave``
-  between :data:`WEAVE_MIN` and it, ``low-speed weave/upper body`` below);
-* rule (b) is checked at the band's ends: the |Im λ| ≤ 1 rad/s eigenvalues may not exceed
-  max(0, ρ_nom) + τ, ρ_nom being theirs with the nominal damper at the same trim;
+* the **stable band** of c: the interval containing the nominal damper 6.944 in which the
+  stability rule holds at every trim (both clauses, the one implementation of
+  :mod:`synth.design.stability`: (a) Re λ ≤ −σ for |Im λ| > 1 rad/s, (b) slow modes
+  within max(0, ρ_nom) + τ of the nominal damper's); each end is found by bisection
+  (brentq, 1e-6 absolute) on the rule's smallest margin, and its *edge* is the trim,
+  eigenvalue, frequency and clause that fail just outside it (named by frequency:
+  ``wobble`` above :data:`WOBBLE_MIN` rad/s, ``weave`` between :data:`WEAVE_MIN` and it,
+  ``low-speed weave/upper body`` below);
+* the margin of clause (b) at the band's ends is reported (``rule_b_margin``);
 * the **J_t optimum**: min over c of max over trims and modes with Im λ > 4 rad/s of
   tan φ = Im λ/(−Re λ) (a 1-D problem: a scan of the band and a bounded scalar
   minimisation around the best scan point, 1e-6 in c);
 * the **J_f optimum**: min over c of max over trims and the 100 design frequencies of
   max(|P11/(1 + jω c G)|, γ/|1 + jω c G|), γ = 16, wheelbase filtering (spec), likewise.
 
-Independent of :mod:`synth.design` (which is being rewritten) so the calibration can be
-measured on its own; ``tests/calibration/test_damper.py`` cross-checks it against
-``synth.design.criteria``.
+The closed loops are formed here from the linear models (a pure damper needs no network
+algebra); the verdict is the rule's own (:func:`synth.design.stability.model_margins`);
+``tests/calibration/test_damper.py`` cross-checks the whole against ``synth.design``.
 """
 
 from __future__ import annotations
@@ -31,15 +32,60 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from synth.calibration import targets as T
+from synth.design.stability import (
+    DEFAULT_RULE, StabilityRule, mode_margins, nominal_slow_real_parts,
+    slow_bounds_from_reference,
+)
 
-SIGMA = 1e-3          # rule (a) margin, 1/s (spec)
-TAU = 0.05            # rule (b) allowance, 1/s (spec)
-OSCILLATORY = 1.0     # |Im λ| threshold of rules (a)/(b), rad/s
+SIGMA = DEFAULT_RULE.sigma      # rule (a) margin, 1/s (the rule's setting)
+TAU = DEFAULT_RULE.tau          # rule (b) allowance, 1/s
+OSCILLATORY = DEFAULT_RULE.cutoff
 JT_THRESHOLD = 4.0    # J_t considers modes with Im λ above this, rad/s
 GAMMA = 16.0          # J_f's Nyquist-distance weight (spec)
-NOMINAL = 6.944
+NOMINAL = DEFAULT_RULE.nominal_damper
 WOBBLE_MIN = 35.0     # rad/s: above this an edge mode is called wobble
 WEAVE_MIN = 5.0       # rad/s: below this it is the low-speed weave / upper-body mode
+
+
+#: The study's damper-only results (its Tables 3–5, row SC-1; released in the spec as
+#: calibration targets): band ends (N·m·s/rad) and their edges, the J_t and J_f optima.
+STUDY = {
+    "band_low": 6.1328, "band_high": 9.1992,
+    "low_edge": {"mode": "wobble", "roll_deg": 45.0, "speed": 11.0, "omega": 54.40},
+    "high_edge": {"mode": "weave", "roll_deg": 0.0, "speed": 75.0, "omega": 28.36},
+    "jt": {"c": 7.2526, "J": 112.99, "roll_deg": 45.0, "speed": 11.0, "omega": 54.56,
+           "mode": "wobble"},
+    "jf": {"c": 8.0695, "J": 109.84, "roll_deg": 45.0, "speed": 9.0, "omega": 52.97},
+}
+
+
+def study_vs_ours(ch: dict[str, Any]) -> list[list[Any]]:
+    """Rows [quantity, study, ours, relative error (%)] of :func:`characteristics` against
+    :data:`STUDY` (trims as "(roll deg, speed m/s)" text, errors of numbers only)."""
+    def err(ours, study):
+        return None if ours is None or not math.isfinite(ours) else 100 * (ours - study) / study
+
+    def trim(d):
+        return None if not d else f"{d.get('mode', '')} ({d['roll_deg']:g} deg, {d['speed']:g} m/s)".strip()
+
+    b, jt, jf = ch["band"], ch.get("jt") or {}, ch.get("jf") or {}
+    rows = [["stable band, low end (N·m·s/rad)", STUDY["band_low"], b["low"],
+             err(b["low"], STUDY["band_low"])],
+            ["stable band, high end (N·m·s/rad)", STUDY["band_high"], b["high"],
+             err(b["high"], STUDY["band_high"])]]
+    for end in ("low", "high"):
+        e, st = b.get(end + "_edge"), STUDY[end + "_edge"]
+        rows.append([f"{end} edge: mode and trim", trim(st), trim(e), None])
+        rows.append([f"{end} edge: frequency (rad/s)", st["omega"], e["omega"] if e else None,
+                     err(e["omega"], st["omega"]) if e else None])
+    for key, name in (("jt", "J_t"), ("jf", "J_f")):
+        r, st = (jt, STUDY["jt"]) if key == "jt" else (jf, STUDY["jf"])
+        rows += [[f"{name}-optimal damper c (N·m·s/rad)", st["c"], r.get("c"),
+                  err(r.get("c"), st["c"]) if r else None],
+                 [f"{name} at its optimum", st["J"], r.get("J"),
+                  err(r.get("J"), st["J"]) if r else None],
+                 [f"{name} optimum: worst trim", trim(st), trim(r) if r else None, None]]
+    return rows
 
 
 def mode_name(omega: float) -> str:
@@ -51,8 +97,10 @@ def mode_name(omega: float) -> str:
 class DamperLoop:
     """Closed loops T = −c sδ of a list of linear models (batched eigenvalues)."""
 
-    def __init__(self, models: Sequence, keys: Sequence[tuple[float, float]]):
+    def __init__(self, models: Sequence, keys: Sequence[tuple[float, float]],
+                 rule: StabilityRule = DEFAULT_RULE):
         self.keys = [tuple(map(float, k)) for k in keys]
+        self.rule = rule
         A, b, ca = [], [], []
         for m in models:
             Am, bm, cm = T.steer_maps(m)
@@ -61,6 +109,8 @@ class DamperLoop:
             ca.append(cm @ Am)
         self.A, self.b, self.ca = np.array(A), np.array(b), np.array(ca)
         self.models = list(models)
+        self.slow_bound = slow_bounds_from_reference(
+            nominal_slow_real_parts(self.eigenvalues(rule.nominal_damper), rule), rule)
 
     def eigenvalues(self, c: float) -> np.ndarray:
         return np.linalg.eigvals(self.A - c * self.b[:, :, None] * self.ca[:, None, :])
@@ -71,6 +121,14 @@ class DamperLoop:
         re = np.where(np.abs(ev.imag) > OSCILLATORY, ev.real, -np.inf)
         i, j = np.unravel_index(int(np.argmax(re)), re.shape)
         return float(re[i, j]), int(i), complex(ev[i, j])
+
+    def rule_margin(self, c: float) -> tuple[float, int, complex]:
+        """The stability rule's smallest margin (1/s, ≥ 0: admissible), its trim index and
+        eigenvalue, under the damper c."""
+        ev = self.eigenvalues(c)
+        m = mode_margins(ev, self.slow_bound, self.rule)
+        i, j = np.unravel_index(int(np.argmin(m)), m.shape)
+        return float(m[i, j]), int(i), complex(ev[i, j])
 
     def slow_abscissae(self, c: float) -> np.ndarray:
         """Per trim, the largest Re λ over |Im λ| ≤ 1 rad/s (rule (b))."""
@@ -95,13 +153,14 @@ def _argmin_1d(f, lo: float, hi: float, n: int = 41) -> float:
     return float(r.x) if r.fun <= vals[k] else float(cs[k])
 
 
-def band(loop: DamperLoop, nominal: float = NOMINAL, sigma: float = SIGMA,
+def band(loop: DamperLoop, nominal: float = NOMINAL,
          lo: float = 0.2, hi: float = 80.0) -> dict[str, Any]:
-    """The stable band containing ``nominal`` (or the stable interval nearest it)."""
-    f = lambda c: loop.abscissa(c)[0] + sigma  # noqa: E731
+    """The stable band containing ``nominal`` (or the stable interval nearest it): the
+    dampers for which the stability rule (``loop.rule``) holds at every trim."""
+    f = lambda c: -loop.rule_margin(c)[0]  # noqa: E731   (≤ 0: the rule holds)
     cs = np.unique(np.concatenate([np.geomspace(lo, hi, 60), [nominal]]))
     stable = np.array([f(c) <= 0 for c in cs])
-    out: dict[str, Any] = {"sigma": sigma}
+    out: dict[str, Any] = {"sigma": loop.rule.sigma, "tau": loop.rule.tau}
     if not stable.any():
         return {**out, "low": math.nan, "high": math.nan}
     k = int(np.argmin(np.where(stable, np.abs(np.log(cs / nominal)), np.inf)))
@@ -116,15 +175,15 @@ def band(loop: DamperLoop, nominal: float = NOMINAL, sigma: float = SIGMA,
             out[name + "_edge"] = None
             continue
         c = brentq(f, cs[outside], cs[inside], xtol=1e-6)
-        _, m, lam = loop.abscissa(c * step)
+        _, m, lam = loop.rule_margin(c * step)
         roll, speed = loop.keys[m]
         out[name] = float(c)
         out[name + "_edge"] = {"roll_deg": roll, "speed": speed, "omega": abs(lam.imag),
-                               "mode": mode_name(abs(lam.imag))}
-    # rule (b) at both ends, against the nominal damper at the same trims
-    rho = loop.slow_abscissae(nominal)
-    limit = np.maximum(0.0, rho) + TAU
-    out["rule_b_margin"] = float(min((limit - loop.slow_abscissae(out[e])).min() for e in ("low", "high")))
+                               "mode": mode_name(abs(lam.imag)),
+                               "clause": "a" if abs(lam.imag) > loop.rule.cutoff else "b"}
+    # clause (b)'s own margin at both ends (the slow modes against the nominal damper's)
+    out["rule_b_margin"] = float(min((loop.slow_bound - loop.slow_abscissae(out[e])).min()
+                                     for e in ("low", "high")))
     return out
 
 

@@ -30,6 +30,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from synth.calibration import targets as T
+from synth.calibration.damper import DamperLoop
 from synth.calibration.linear_models import Linearised, PlantEvaluator
 
 #: Nominal steering damper of the study (N·m·s/rad).
@@ -261,27 +262,21 @@ def oscillatory_abscissa(model, damper: float) -> float:
     return float(lam.real.max()) if lam.size else -math.inf
 
 
-def _stable(models: Sequence, damper: float, order: list) -> bool:
-    """Every model stable under ``damper``; tries the last offender first (``order`` is
-    a list of indices, updated in place) and stops at the first unstable model."""
-    for pos, i in enumerate(order):
-        if oscillatory_abscissa(models[i], damper) >= 0.0:
-            order.insert(0, order.pop(pos))
-            return False
-    return True
-
-
 def damper_band(models: Sequence, nominal: float = NOMINAL_DAMPER,
                 dampers: Sequence[float] = BAND_DAMPERS) -> tuple[float, float]:
-    """The interval of dampers (N·m·s/rad) stabilising every model (all closed-loop
-    eigenvalues with |Im λ| > 1 rad/s in the open left half-plane): the stable interval of
-    the scan :data:`BAND_DAMPERS` containing ``nominal`` or, if ``nominal`` is unstable,
-    the stable interval nearest to it; ends refined by bisection (1e-4 relative); an end
-    at the scan's limit is reported as that limit.  (NaN, NaN) if no scanned damper
-    stabilises every model."""
+    """The interval of dampers (N·m·s/rad) for which the stability rule holds at every
+    model (:mod:`synth.design.stability`, through :class:`synth.calibration.damper.
+    DamperLoop`): the stable interval of the scan :data:`BAND_DAMPERS` containing
+    ``nominal`` or, if ``nominal`` fails the rule, the stable interval nearest to it; ends
+    refined by bisection (1e-4 relative); an end at the scan's limit is reported as that
+    limit.  (NaN, NaN) if no scanned damper satisfies the rule at every model."""
+    loop = DamperLoop(models, [(0.0, 0.0)] * len(models))
+
+    def _stable(x: float) -> bool:
+        return loop.rule_margin(x)[0] >= 0.0
+
     c = np.array(sorted(set(dampers) | {float(nominal)}))
-    order = list(range(len(models)))
-    stable = np.array([_stable(models, x, order) for x in c])
+    stable = np.array([_stable(x) for x in c])
     if not stable.any():
         return float("nan"), float("nan")
     runs, i = [], 0
@@ -300,7 +295,7 @@ def damper_band(models: Sequence, nominal: float = NOMINAL_DAMPER,
     def edge(inside: float, outside: float) -> float:
         while abs(outside - inside) > 1e-4 * inside:
             mid = math.sqrt(inside * outside)
-            if _stable(models, mid, order):
+            if _stable(mid):
                 inside = mid
             else:
                 outside = mid

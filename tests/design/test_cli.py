@@ -39,7 +39,7 @@ def test_robustness_json(capsys):
 
 @pytest.mark.parametrize("argv,fragment", [
     (["evaluate", "SC-1", "--params", "c=-1", "--plant", "synthetic:small"], "positive"),
-    (["evaluate", "SC-1", "--params", "c=nan", "--plant", "synthetic:small"], "positive"),
+    (["evaluate", "SC-1", "--params", "c=nan", "--plant", "synthetic:small"], "finite"),
     (["evaluate", "SC-1", "--params", "c=7", "--criterion", "H2"], "unsupported criterion"),
     (["evaluate", "SC-1", "--params", "c=7", "--plant", "/nonexistent.npz"], "neither"),
     (["optimize", "k", "--criterion", "Jt", "--plant", "synthetic:small", "--random", "0",

@@ -81,8 +81,11 @@ def test_a_start_ending_just_outside_the_rule_is_repaired():
     """SC-4 on J_f from its hand start with the quick paper's 50 iterations ended at
     Re λ = −1.3e-4 1/s (clause (a) needs ≤ −1e-3) on the shipped plant and was lost; one more
     constrained run from its end point makes it admissible (J_f 28.559)."""
+    from pathlib import Path
+
     from synth.design.plant_source import load_plant
-    problem = DesignProblem(*load_plant(None))
+    v1 = Path(__file__).resolve().parents[2] / "synth" / "data" / "plant_gsxr1000_v1.npz"
+    problem = DesignProblem(*load_plant(str(v1)))       # the plant this was measured on
     res = optimize_network("SC-4", problem, criterion="Jf", n_random=0, max_iter=50,
                            raise_if_infeasible=False)
     assert res.stable and res.J < 28.7

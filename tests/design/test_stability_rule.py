@@ -30,9 +30,14 @@ from synth.design.problem import DesignProblem
 DATA = Path(__file__).resolve().parents[1] / "data" / "loophole_designs.json"
 
 
+#: The plant the loophole designs were computed on: v1, the shipped plant until issue 18
+#: (kept in the package by name for comparison).
+V1_PLANT = Path(__file__).resolve().parents[2] / "synth" / "data" / "plant_gsxr1000_v1.npz"
+
+
 @pytest.fixture(scope="module")
 def shipped():
-    return load_plant(None)
+    return load_plant(str(V1_PLANT))
 
 
 def _designs() -> dict[str, tuple[np.ndarray, np.ndarray]]:

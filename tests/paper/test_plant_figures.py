@@ -76,13 +76,15 @@ def test_no_mode_in_the_band_gives_an_empty_track():
 
 @pytest.fixture(scope="module")
 def shipped_roll0():
-    from synth.design.plant_source import load_default_plant
+    """Plant v1 (the shipped plant until issue 18), roll 0: the regressions below were
+    found and measured on it (its 12.3 rad/s mode; v2 has none to jump onto)."""
+    from synth.calibration.artefact import load_artefact
 
-    return at_roll(load_default_plant(), 0.0)
+    return at_roll(load_artefact("gsxr1000_v1")[0], 0.0)
 
 
 def test_fig9_spring_weave_never_takes_the_speed_independent_mode(shipped_roll0):
-    """On the shipped plant, roll 0: under every spring of Fig 9 the weave track stays away
+    """On plant v1, roll 0: under every spring of Fig 9 the weave track stays away
     from the 12.3 rad/s mode (present unchanged at every speed: a spring does not touch it)
     and the 200 N·m/rad weave track ends as a real pair, not on that mode."""
     from synth.design.closed_loop import closed_loop_matrices
@@ -117,7 +119,8 @@ def test_continuation_matches_tracking_on_finely_built_plant_models(shipped_roll
     lam, _ = follow_mode(closed_loop_matrices(sub, *spring), WEAVE_BAND)
     at = {float(v): lam[i] for i, v in enumerate(sub.speed)}
     speeds = np.round(np.arange(15.0, 19.0 + 1e-9, 0.05), 6)
-    fine, _, _ = build_points(ps.parameters_of(), [0.0], list(speeds))
+    v1 = ps.parameters_of(ps.load_layout(ps.data_file("gsxr1000_v1_params.json")))
+    fine, _, _ = build_points(v1, [0.0], list(speeds))
     ev = np.linalg.eigvals(closed_loop_matrices(fine, *spring))
     current = ev[-1][np.argmin(np.abs(ev[-1] - at[19.0]))]
     assert abs(current - at[19.0]) < 1e-8 * abs(current)    # same models at the grid speeds

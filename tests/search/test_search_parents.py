@@ -152,15 +152,19 @@ def _lineage(text: str) -> list[_Family]:
 @pytest.mark.slow
 def test_quick_paper_search_finds_the_p_k_s_c_b_optimum(tmp_path):
     """The quick paper search's settings (one random start, 50 iterations, seed 0) on the
-    shipped plant: p(k,s(c,b)) reaches its optimum 24.892 (8-start search: 24.8920) from
-    its parent s(c,b)'s optimum; from its own starts alone it stopped at p(k,c)'s
-    optimum 29.73 (measured before parent starts; also checked here)."""
+    v1 plant under the stability rule: p(k,s(c,b)) reaches 29.451 with parent starts, and
+    never better without them.  (Under the former rule its optimum was 24.892, reached only
+    from its parent s(c,b)'s optimum; that design is a fast divergence at 7 m/s, clause
+    (b), and the rule now rejects it.)"""
+    from pathlib import Path
+
     from synth.paper.settings import settings_for
 
+    v1 = Path(__file__).resolve().parents[2] / "synth" / "data" / "plant_gsxr1000_v1.npz"
     try:
-        grid, fr = load_plant(None)
+        grid, fr = load_plant(str(v1))
     except SynthError as exc:
-        pytest.skip(f"shipped plant not available: {exc}")
+        pytest.skip(f"v1 plant not available: {exc}")
     s = settings_for("quick")
     families = _lineage("p(k,s(c,b))")
     assert {f.key for f in families} >= {"sp:s(c,b)", "sp:p(k,c)", "sp:p(k,b)", "sp:c"}
@@ -176,8 +180,9 @@ def test_quick_paper_search_finds_the_p_k_s_c_b_optimum(tmp_path):
             return next(r.J for r in store.results(summary.scope)
                         if r.family_key == "sp:p(k,s(c,b))")
 
-    assert best(True) == pytest.approx(24.892, rel=2e-4)
-    assert best(False) > 24.892 * 1.01
+    with_parents = best(True)
+    assert with_parents == pytest.approx(29.451, rel=2e-4)
+    assert best(False) >= with_parents * (1 - 1e-9)
 
 
 def _stability_stages(result) -> int:
