@@ -39,6 +39,7 @@ def study_tables(grid: ModelGrid, fr: FrequencyResponseSet,
                          "criterion": criterion, "params": res.params, "J": res.J,
                          "stable": res.stable, **res.worst,
                          "unstable_mode": res.to_dict().get("unstable_mode"),
+                         "worst_ties": res.to_dict().get("worst_ties", []),
                          "starts": len(res.starts),
                          "stable_starts": sum(s.stable for s in res.starts),
                          "elapsed_s": res.elapsed_s})

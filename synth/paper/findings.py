@@ -142,14 +142,18 @@ def sc2_margins_and_road(results: dict) -> Finding:
 
 def wobble_limits_jf(results: dict) -> Finding:
     statement = "The wobble mode limits J_f for every network."
-    modes = {n: _entry(results, n, "Jf").get("mode") for n in FOUR + ("SC-5",)
-             if _entry(results, n, "Jf").get("stable")}
-    if not modes:
+    entries = {n: _entry(results, n, "Jf") for n in FOUR + ("SC-5",)
+               if _entry(results, n, "Jf").get("stable")}
+    if not entries:
         return Finding("wobble_limits_jf", statement, None, "No stabilising J_f optimum was found.")
-    ev = ", ".join(f"{n}: {m} ({fmt(_entry(results, n, 'Jf')['worst']['omega'])} rad/s)"
-                   for n, m in modes.items())
-    return Finding("wobble_limits_jf", statement, all(m == "wobble" for m in modes.values()),
-                   "worst frequency of each J_f optimum: " + ev + ".")
+    # every mode limiting the optimum counts: at a minimax optimum several trims tie
+    modes = {n: e.get("modes") or [e.get("mode")] for n, e in entries.items()}
+    ev = ", ".join(f"{n}: {e.get('mode')} ({fmt(e['worst']['omega'])} rad/s)"
+                   + (f", tied with {', '.join(m for m in modes[n] if m != e.get('mode'))}"
+                      if len(modes[n]) > 1 else "")
+                   for n, e in entries.items())
+    return Finding("wobble_limits_jf", statement, all("wobble" in m for m in modes.values()),
+                   "the modes limiting each J_f optimum (ties within 1e-4 included): " + ev + ".")
 
 
 CHECKS: tuple[Callable[[dict], Finding], ...] = (

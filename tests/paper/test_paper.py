@@ -264,3 +264,15 @@ def test_large_bridge_networks_are_not_drawn_but_small_ones_and_ladders_are():
     assert drawable(ladder, 20) and drawable(bridge, 8)
     assert not drawable(bridge, MAX_DRAWN_GRAPH_ELEMENTS + 1) and not drawable(bridge, 23)
     assert not drawable(None, 3)
+
+
+def test_wobble_limits_jf_counts_every_tied_worst_case():
+    """At a minimax optimum two trims can tie (plant v2's J_f-optimal damper: the (45, 15)
+    wobble and the (0, 75) weave within 1e-8): the wobble limits J_f there too."""
+    nets = {name: {"Jf": {"J": 30.0, "stable": True, "mode": "wobble", "modes": ["wobble"],
+                          "worst": {"omega": 50.0}}} for name in ("SC-1", "SC-2", "SC-3",
+                                                                   "SC-4", "SC-5")}
+    nets["SC-1"]["Jf"].update(mode="weave", modes=["weave", "wobble"])
+    assert wobble_limits_jf({"optimised": {"networks": nets}}).holds is True
+    nets["SC-1"]["Jf"].update(modes=["weave"])
+    assert wobble_limits_jf({"optimised": {"networks": nets}}).holds is False

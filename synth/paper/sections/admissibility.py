@@ -1,9 +1,10 @@
 """Section "The stability rule": the rule, every design of the report judged by it on the
 whole grid, and how the headline numbers moved when the rule was hardened.
 
-The "before" numbers are those of the report at commit 4697a96, made under the former
-rule (|Im λ| > 1 rad/s modes in the open left half-plane only); they are kept in
-``synth/data/headline_before_rule.json`` with their provenance.
+Two earlier sets of headline numbers are kept in ``synth/data/headline_before_rule.json``
+with their provenance: the report at commit 4697a96 (the former rule: |Im λ| > 1 rad/s
+modes in the open left half-plane only; plant v1), and a quick run of the hardened rule
+on plant v1, so that the rule's effect is shown apart from the plant's recalibration.
 """
 
 from __future__ import annotations
@@ -41,9 +42,8 @@ def designs_to_judge(ctx: PaperContext) -> dict[str, tuple[np.ndarray, np.ndarra
     return out
 
 
-def headline_now(ctx: PaperContext) -> dict[str, float | None]:
-    """The same headline numbers from this run's results."""
-    res = ctx.results
+def headline_numbers(res: dict) -> dict[str, float | None]:
+    """The headline numbers of a report's results (``results.json`` as a dict)."""
     now: dict[str, float | None] = {}
     for r in res.get("optimised", {}).get("rows", []):
         now[f"{r['network']} {r['criterion']} (SQP)"] = r["J"] if r["stable"] else None
@@ -56,6 +56,10 @@ def headline_now(ctx: PaperContext) -> dict[str, float | None]:
     now["SC-1 J_f optimum: stable c range, min"] = c.get("min")
     now["SC-1 J_f optimum: stable c range, max"] = c.get("max")
     return now
+
+
+def _change(old: float | None, new: float | None) -> float | None:
+    return None if (old is None or new is None) else 100 * (new - old) / old
 
 
 def run(ctx: PaperContext) -> str:
@@ -86,22 +90,28 @@ def run(ctx: PaperContext) -> str:
                 f"NOT admissible among the proposed designs: {', '.join(failing)}.")),
         "admissibility"))
     before = before_numbers()
-    now = headline_now(ctx)
+    now = headline_numbers(ctx.results)
+    ruled = before.get("rule_on_v1", {})
     moved = []
     for key, old in before["numbers"].items():
-        new = now.get(key)
-        change = None if (old is None or new is None) else 100 * (new - old) / old
-        moved.append([key, old, new, change])
+        mid, new = ruled.get("numbers", {}).get(key), now.get(key)
+        moved.append([key, old, mid, _change(old, mid), new])
     parts.append(ctx.table(Table(
-        "stability_rule_moves", "How the headline numbers moved with the hardened rule",
-        ["quantity", f"before (former rule, {before['code']})", "now", "change (%)"], moved,
-        note=f"Before: {before['provenance']} The search's best network was then "
-             f"`{before['search_best_network']}`; now "
+        "stability_rule_moves", "How the headline numbers moved: the hardened rule, then plant v2",
+        ["quantity", f"former rule, plant v1 ({before['code']})",
+         f"hardened rule, plant v1 ({ruled.get('code', '—')})", "change by the rule (%)",
+         "this run"], moved,
+        note=f"Former rule: {before['provenance']} Hardened rule on plant v1: "
+             f"{ruled.get('provenance', 'not measured')} This run: the hardened rule on this "
+             f"run's plant ({ctx.plant.get('description', '')}). The search's best network "
+             f"was `{before['search_best_network']}`, then "
+             f"`{ruled.get('search_best_network', '—')}`; now "
              f"`{(ctx.results.get('search', {}).get('results') or [{}])[0].get('network')}`."),
         "admissibility"))
     ctx.results["admissibility"] = json_safe({"rule": rule.to_dict(), "verdicts": verdicts,
                                               "proposed_not_admissible": failing,
-                                              "moved": {r[0]: {"before": r[1], "now": r[2],
-                                                               "change_percent": r[3]}
+                                              "moved": {r[0]: {"before": r[1], "rule_on_v1": r[2],
+                                                               "rule_change_percent": r[3],
+                                                               "now": r[4]}
                                                         for r in moved}})
     return "\n".join(parts)

@@ -93,7 +93,11 @@ def run(ctx: PaperContext) -> str:
         entry[r["criterion"]] = {"J": r["J"] if r["stable"] else None, "stable": r["stable"],
                                  "params": r["params"], "worst": {k: r[k] for k in
                                                                   ("roll_deg", "speed", "omega")},
-                                 "mode": mode_of(r["omega"])}
+                                 "mode": mode_of(r["omega"]),
+                                 # a minimax optimum is often limited at several trims at
+                                 # once (ties within 1e-4): every limiting mode
+                                 "modes": sorted({mode_of(r["omega"])} | {
+                                     mode_of(t["omega"]) for t in r.get("worst_ties") or []})}
         if r["stable"]:
             target = design_target(r["network"])
             ctx.designs[key] = target.admittance(target.z_from(r["params"]))
