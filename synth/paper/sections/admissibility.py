@@ -109,6 +109,7 @@ def run(ctx: PaperContext) -> str:
              f"`{(ctx.results.get('search', {}).get('results') or [{}])[0].get('network')}`."),
         "admissibility"))
     ctx.results["admissibility"] = json_safe({"rule": rule.to_dict(), "verdicts": verdicts,
+                                              "earlier_numbers": before,
                                               "proposed_not_admissible": failing,
                                               "moved": {r[0]: {"before": r[1], "rule_on_v1": r[2],
                                                                "rule_change_percent": r[3],
