@@ -210,8 +210,8 @@ def _shipped_sqp_rows(grid, fr, size) -> list[dict]:
 def _rule_rows(grid, num, den, size: str, repeats: int) -> list[dict]:
     """The stability rule's own cost: the verdict on given eigenvalues against the J_t
     evaluation that includes it (same run), and the once-per-grid nominal reference."""
-    from synth.design import stability as rule
-    from synth.design.closed_loop import closed_loop_eigenvalues
+    import synth.design.stability as rule          # the module (synth.design.stability is
+    from synth.design.closed_loop import closed_loop_eigenvalues   # also the criteria function)
 
     problem = DesignProblem(grid)
     ev = closed_loop_eigenvalues(problem, num, den)

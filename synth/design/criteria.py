@@ -37,7 +37,9 @@ from synth.design.closed_loop import closed_loop_eigenvalues
 from synth.design.problem import (
     GAMMA, ROADS, DesignProblem, JfTables, as_problem, check_compatible, jf_tables,
 )
-from synth.design.stability import DEFAULT_RULE, StabilityRule, StabilityVerdict, judge
+from synth.design.stability import (
+    DEFAULT_RULE, StabilityRule, StabilityVerdict, confirm_slow_violations, judge,
+)
 from synth.errors import ParameterError
 from synth.lti import FrequencyResponseSet, design_frequencies
 
@@ -284,7 +286,8 @@ def stability(plant, num: np.ndarray, den: np.ndarray,
     """The stability rule's verdict with admittance num/den in the loop, on ``plant``: a
     DesignProblem (its rule unless ``rule`` is given) or a ModelGrid (built into one)."""
     problem = as_problem(plant, rule=rule)
-    ev = closed_loop_eigenvalues(problem, num, den)
+    ev = confirm_slow_violations(problem, num, den, closed_loop_eigenvalues(problem, num, den),
+                                 problem.slow_bound, problem.rule)
     return judge(ev, problem, problem.slow_bound, problem.rule)
 
 
@@ -293,7 +296,8 @@ def jt(plant, num: np.ndarray, den: np.ndarray,
     """J_t with admittance num/den in the loop on ``plant`` (a DesignProblem or ModelGrid;
     see the module docstring)."""
     problem = as_problem(plant, rule=rule)
-    ev = closed_loop_eigenvalues(problem, num, den)
+    ev = confirm_slow_violations(problem, num, den, closed_loop_eigenvalues(problem, num, den),
+                                 problem.slow_bound, problem.rule)
     return jt_from_eigenvalues(ev, problem.grid,
                                judge(ev, problem, problem.slow_bound, problem.rule))
 

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from synth.design.closed_loop import closed_loop_eigenvalues
+from synth.design.closed_loop import closed_loop_eigenvalues, closed_loop_matrices, steering_loop
 from synth.errors import ParameterError
 from synth.lti import ModelGrid
 
@@ -209,6 +209,32 @@ def model_margins(eigenvalues: np.ndarray, slow_bound: np.ndarray,
     return m[np.arange(m.shape[0]), arg], arg
 
 
+def confirm_slow_violations(plant, num: np.ndarray, den: np.ndarray, eigenvalues: np.ndarray,
+                            slow_bound: np.ndarray, rule: StabilityRule = DEFAULT_RULE
+                            ) -> np.ndarray:
+    """``eigenvalues`` with every model that fails clause (b) recomputed by LAPACK's
+    balanced general eigensolver (dgeev on the physical closed-loop matrices).
+
+    The fast Hessenberg path (observer-companion compensator, no balancing) can return a
+    spurious slow real eigenvalue for a high-degree compensator with a near pole-zero
+    cancellation (measured: a degree-5 PR design padded by a cancelling factor at 31.6
+    rad/s, plant v2 at (0°, 25 m/s): +1.227 1/s by dhseqr, −0.0266 by dgeev and by
+    python-control).  Clause (a) never saw such modes; clause (b) does, so a verdict
+    that (b) fails is confirmed before it stands.  Costs nothing when (b) holds."""
+    ev = np.asarray(eigenvalues)
+    margins = mode_margins(ev, slow_bound, rule)
+    slow = np.abs(ev.imag) <= rule.cutoff
+    bad = np.flatnonzero(np.any((margins < 0) & slow, axis=1))
+    if bad.size == 0:
+        return ev
+    again = np.linalg.eigvals(closed_loop_matrices(steering_loop(plant).subset(bad), num, den))
+    if again.shape[1] != ev.shape[1]:
+        return ev
+    out = ev.copy()
+    out[bad] = again
+    return out
+
+
 def judge(eigenvalues: np.ndarray, plant, slow_bound: np.ndarray | None = None,
           rule: StabilityRule = DEFAULT_RULE) -> StabilityVerdict:
     """The rule's verdict from closed-loop ``eigenvalues`` (n_models, n_modes) of ``plant``
@@ -245,4 +271,7 @@ def judge_admittance(plant, num: np.ndarray, den: np.ndarray,
                      rule: StabilityRule = DEFAULT_RULE) -> StabilityVerdict:
     """The rule's verdict for the admittance Y = num/den (highest power first) on ``plant``
     (a ModelGrid, SteeringLoop or DesignProblem)."""
-    return judge(closed_loop_eigenvalues(plant, num, den), plant, rule=rule)
+    ev = closed_loop_eigenvalues(plant, num, den)
+    bounds = slow_bounds(plant, rule)
+    ev = confirm_slow_violations(plant, num, den, ev, bounds, rule)
+    return judge(ev, plant, bounds, rule)

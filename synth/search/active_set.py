@@ -85,7 +85,7 @@ from synth.design.parameterisation import (
 from synth.design.epigraph import Z_BOUNDS, EpigraphProblem, solve_slsqp
 from synth.design.sqp import optimize_network
 from synth.design.problem import DesignProblem, as_problem, fr_rows
-from synth.design.stability import StabilityRule, model_margins
+from synth.design.stability import StabilityRule, confirm_slow_violations, model_margins
 from synth.errors import SynthError
 from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.networks import Network
@@ -215,11 +215,14 @@ class _Family:
         idx = np.fromiter(sorted(self.active), int)
         bounds = self.problem.slow_bound
         margin = np.full(len(self.grid), np.inf)
-        ev = closed_loop_eigenvalues(self.sub_problem(), num, den)
+        sub = self.sub_problem()
+        ev = confirm_slow_violations(sub, num, den, closed_loop_eigenvalues(sub, num, den),
+                                     bounds[idx], self.rule)
         margin[idx] = model_margins(ev, bounds[idx], self.rule)[0]
         if not np.any(margin[idx] < 0):
             self.full_checks += 1
             ev = closed_loop_eigenvalues(self.problem, num, den)
+            ev = confirm_slow_violations(self.problem, num, den, ev, bounds, self.rule)
             margin = model_margins(ev, bounds, self.rule)[0]
         return _Check(J=float(Jm.max()), Jm=Jm, margin=margin)
 

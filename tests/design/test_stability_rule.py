@@ -206,3 +206,22 @@ def _subset_fr(fr, idx):
 def test_slow_bounds_are_at_least_tau(shipped):
     grid, _ = shipped
     assert np.all(slow_bounds(grid) >= DEFAULT_RULE.tau)
+
+
+def test_a_spurious_slow_eigenvalue_of_the_fast_path_is_confirmed_away():
+    """A degree-5 design padded by a cancelling factor (the order chain's degree-6
+    continuation start on plant v2): at (0°, 25 m/s) the Hessenberg path reports a real
+    eigenvalue at +1.227 1/s, LAPACK's balanced solver and python-control −0.0266.  The
+    verdict must follow the accurate eigenvalues (this start was refused and the chain
+    'rose' from degree 5 to 6)."""
+    from synth.design.closed_loop import closed_loop_hessenberg, hessenberg_eigenvalues
+
+    d = json.loads((DATA.parent / "padded_degree5_design.json").read_text())
+    grid, _ = load_plant(None)
+    i = int(np.flatnonzero((grid.roll_deg == d["trim"][0]) & (grid.speed == d["trim"][1]))[0])
+    sub = grid.subset([i])
+    num, den = np.array(d["num"]), np.array(d["den"])
+    fast = hessenberg_eigenvalues(closed_loop_hessenberg(sub, num, den))[0]
+    accurate = _independent_eigenvalues(sub, num, den)[0]
+    assert fast.real.max() > 1.0 > 0 > accurate.real.max()        # the fast path's artefact
+    assert stability(sub, num, den).margin_b > 0                    # not a clause (b) failure
