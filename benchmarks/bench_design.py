@@ -140,7 +140,7 @@ def plain_slsqp(target, grid, fr, z0: np.ndarray, max_iter: int):
     from scipy.optimize import minimize
 
     from synth.design.closed_loop import SteeringLoop, closed_loop_eigenvalues
-    from synth.design.stability import model_margins, slow_bounds
+    from synth.design.stability_rule import model_margins, slow_bounds
 
     H = 1j * fr.omega[None, :] * fr.G
     loop = SteeringLoop(grid)           # the plant's loop quantities once, as ours
@@ -210,7 +210,7 @@ def _shipped_sqp_rows(grid, fr, size) -> list[dict]:
 def _rule_rows(grid, num, den, size: str, repeats: int) -> list[dict]:
     """The stability rule's own cost: the verdict on given eigenvalues against the J_t
     evaluation that includes it (same run), and the once-per-grid nominal reference."""
-    import synth.design.stability as rule          # the module (synth.design.stability is
+    import synth.design.stability_rule as rule          # the module (synth.design.stability_rule is
     from synth.design.closed_loop import closed_loop_eigenvalues   # also the criteria function)
 
     problem = DesignProblem(grid)

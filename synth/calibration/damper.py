@@ -5,7 +5,7 @@ row SC-1) are calibration targets; this module measures the same quantities on o
 
 * the **stable band** of c: the interval containing the nominal damper 6.944 in which the
   stability rule holds at every trim (both clauses, the one implementation of
-  :mod:`synth.design.stability`: (a) Re λ ≤ −σ for |Im λ| > 1 rad/s, (b) slow modes
+  :mod:`synth.design.stability_rule`: (a) Re λ ≤ −σ for |Im λ| > 1 rad/s, (b) slow modes
   within max(0, ρ_nom) + τ of the nominal damper's); each end is found by bisection
   (brentq, 1e-6 absolute) on the rule's smallest margin, and its *edge* is the trim,
   eigenvalue, frequency and clause that fail just outside it (named by frequency:
@@ -19,7 +19,7 @@ row SC-1) are calibration targets; this module measures the same quantities on o
   max(|P11/(1 + jω c G)|, γ/|1 + jω c G|), γ = 16, wheelbase filtering (spec), likewise.
 
 The closed loops are formed here from the linear models (a pure damper needs no network
-algebra); the verdict is the rule's own (:func:`synth.design.stability.model_margins`);
+algebra); the verdict is the rule's own (:func:`synth.design.stability_rule.model_margins`);
 ``tests/calibration/test_damper.py`` cross-checks the whole against ``synth.design``.
 """
 
@@ -32,7 +32,7 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from synth.calibration import targets as T
-from synth.design.stability import (
+from synth.design.stability_rule import (
     DEFAULT_RULE, StabilityRule, mode_margins, nominal_slow_real_parts,
     slow_bounds_from_reference,
 )

@@ -265,7 +265,7 @@ def oscillatory_abscissa(model, damper: float) -> float:
 def damper_band(models: Sequence, nominal: float = NOMINAL_DAMPER,
                 dampers: Sequence[float] = BAND_DAMPERS) -> tuple[float, float]:
     """The interval of dampers (N·m·s/rad) for which the stability rule holds at every
-    model (:mod:`synth.design.stability`, through :class:`synth.calibration.damper.
+    model (:mod:`synth.design.stability_rule`, through :class:`synth.calibration.damper.
     DamperLoop`): the stable interval of the scan :data:`BAND_DAMPERS` containing
     ``nominal`` or, if ``nominal`` fails the rule, the stable interval nearest to it; ends
     refined by bisection (1e-4 relative); an end at the scan's limit is reported as that

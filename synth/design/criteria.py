@@ -2,7 +2,7 @@
 
 Sign convention: the network produces ``T = −Y(s)·sδ``; loop gain ``L = s Y G``.
 
-* **Stability** (hard): the rule of :mod:`synth.design.stability` at every model of the
+* **Stability** (hard): the rule of :mod:`synth.design.stability_rule` at every model of the
   grid — (a) ``Re λ ≤ −σ`` for ``|Im λ| > 1 rad/s``; (b) slow modes no more unstable than
   with the nominal damper, plus τ.
 * **J_t** = max over models, max over modes with ``Im λ > 4 rad/s`` of ``tan φ``, φ the
@@ -37,7 +37,7 @@ from synth.design.closed_loop import closed_loop_eigenvalues
 from synth.design.problem import (
     GAMMA, ROADS, DesignProblem, JfTables, as_problem, check_compatible, jf_tables,
 )
-from synth.design.stability import (
+from synth.design.stability_rule import (
     DEFAULT_RULE, StabilityRule, StabilityVerdict, confirm_slow_violations, judge,
 )
 from synth.errors import ParameterError
@@ -58,7 +58,7 @@ JT_THRESHOLD = 4.0
 
 
 # ------------------------------------------------------------------------------ results
-#: The rule's verdict (:class:`synth.design.stability.StabilityVerdict`), by its old name.
+#: The rule's verdict (:class:`synth.design.stability_rule.StabilityVerdict`), by its old name.
 StabilityResult = StabilityVerdict
 
 
@@ -231,7 +231,7 @@ def _jf_block_certified(block: np.ndarray, t: JfTables, single: JfTables, gamma:
 def stability_from_eigenvalues(ev: np.ndarray, plant, rule: StabilityRule | None = None,
                                slow_bound: np.ndarray | None = None) -> StabilityVerdict:
     """The stability rule's verdict from closed-loop eigenvalues ``ev`` (n_models, n_modes)
-    of ``plant`` (a ModelGrid or DesignProblem; see :mod:`synth.design.stability`)."""
+    of ``plant`` (a ModelGrid or DesignProblem; see :mod:`synth.design.stability_rule`)."""
     rule = rule or getattr(plant, "rule", DEFAULT_RULE)
     return judge(ev, plant, slow_bound, rule)
 

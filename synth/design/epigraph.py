@@ -4,7 +4,7 @@ active-set optimiser (:mod:`synth.search.active_set`).
 * :class:`EpigraphProblem` — objective, constraints and Jacobians of one (network
   parameterisation, criterion, plant): the epigraph form ``minimise t`` subject to
   ``t ≥ J_m`` (J_f) or the J_t sector constraints per trim, the stability rule's margin
-  per trim (:mod:`synth.design.stability`, both clauses) and the parameterisation's own
+  per trim (:mod:`synth.design.stability_rule`, both clauses) and the parameterisation's own
   constraints; it can be restricted to active trims (constraint generation).
 * :func:`solve_slsqp` — one SLSQP run on it.
 * :func:`verify` — the independent verdict at a point: the criteria module on every
@@ -27,7 +27,7 @@ from synth.design.closed_loop import closed_loop_hessenberg, hessenberg_eigenval
 from synth.design.criteria import JT_THRESHOLD, CriterionResult, evaluate_admittance
 from synth.design.parameterisation import Parameterisation
 from synth.design.problem import DesignProblem
-from synth.design.stability import DEFAULT_RULE, model_margins
+from synth.design.stability_rule import DEFAULT_RULE, model_margins
 
 __all__ = ["EpigraphProblem", "solve_slsqp", "verify", "evaluate_point", "mode_vectors",
            "OPTIMISER_SLACK", "FD_STEP", "Z_BOUNDS", "STABILITY_MARGIN"]

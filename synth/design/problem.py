@@ -3,7 +3,7 @@ stability rule — and everything derived from them that evaluations reuse.
 
 A :class:`DesignProblem` owns what used to be recomputed or cached in module-level
 dictionaries: the steering loop's plant quantities (:class:`~synth.design.closed_loop.
-SteeringLoop`), the stability rule's slow-mode bounds (:func:`~synth.design.stability.
+SteeringLoop`), the stability rule's slow-mode bounds (:func:`~synth.design.stability_rule.
 slow_bounds`), and the J_f kernel's tables.  Every optimiser holds one; the public
 functions of :mod:`synth.design.criteria`, :mod:`synth.design.sqp` and
 :mod:`synth.design.convex` accept one wherever they accept a grid.
@@ -23,7 +23,7 @@ from functools import cached_property
 import numpy as np
 
 from synth.design.closed_loop import SteeringLoop
-from synth.design.stability import DEFAULT_RULE, StabilityRule, nominal_reference, \
+from synth.design.stability_rule import DEFAULT_RULE, StabilityRule, nominal_reference, \
     slow_bounds_from_reference
 from synth.errors import ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid
@@ -196,7 +196,7 @@ def as_problem(plant, fr: FrequencyResponseSet | None = None, gamma: float | Non
                road: str | None = None, rule: StabilityRule | None = None) -> DesignProblem:
     """``plant`` as a :class:`DesignProblem`: a DesignProblem (with the settings given, if
     any, replaced) or a ModelGrid with its ``fr`` and settings (defaults: γ = 16, the
-    wheelbase road, :data:`~synth.design.stability.DEFAULT_RULE`)."""
+    wheelbase road, :data:`~synth.design.stability_rule.DEFAULT_RULE`)."""
     if isinstance(plant, DesignProblem):
         if fr is not None and fr is not plant.fr:
             check_compatible(plant.grid, fr)

@@ -2,7 +2,7 @@
 
 * :func:`stable_ranges` — one-parameter stable ranges over the whole grid (Table 5): each
   parameter alone is moved down and up from its design value until the stability rule
-  (:mod:`synth.design.stability`, both clauses) first fails; each end reports the trim,
+  (:mod:`synth.design.stability_rule`, both clauses) first fails; each end reports the trim,
   frequency and clause of the mode that crosses.  The boundary is bracketed by geometric
   steps of ``step`` (default ×1.25) and refined by Brent's method on the rule's smallest
   margin (continuous in the parameter but where a mode crosses |Im λ| = 1 rad/s), to a
@@ -31,7 +31,7 @@ from scipy.optimize import brentq
 from synth.design.closed_loop import closed_loop_eigenvalues
 from synth.design.criteria import stability_from_eigenvalues
 from synth.design.problem import DesignProblem, as_problem
-from synth.design.stability import DEFAULT_RULE, StabilityRule, StabilityVerdict
+from synth.design.stability_rule import DEFAULT_RULE, StabilityRule, StabilityVerdict
 from synth.design.parameterisation import Parameterisation, design_target
 from synth.errors import ParameterError
 from synth.lti import ModelGrid

@@ -8,7 +8,7 @@ Formulation (epigraph, so SLSQP sees smooth constraints instead of a max):
     J_t:  t·ζ_i − √(1 − ζ_i²) ≥ 0 for every mode with Im λ_i > 4 (⇔ tan φ_i ≤ t, and
           finite even for unstable modes), taken per model as the minimum over its modes
     stability: bound_i − Re λ_i ≥ 0 for every mode, per model the minimum — the rule of
-          :mod:`synth.design.stability` (bound −σ for |Im λ| > 1 rad/s, the slow-mode
+          :mod:`synth.design.stability_rule` (bound −σ for |Im λ| > 1 rad/s, the slow-mode
           bound max(0, ρ_nom) + τ below), less a slack of 1e-5 1/s
     SC-5: the spec's PR theorem a1·d1 ≥ (√(a0 d2) − √(a2 d0))² on square-root coefficient
           variables that may be exactly 0, so the degenerate biquadratics are included
@@ -70,7 +70,7 @@ from synth.design.epigraph import (
     OPTIMISER_SLACK, EpigraphProblem, evaluate_point, solve_slsqp, verify,
 )
 from synth.design.problem import DesignProblem, as_problem
-from synth.design.stability import StabilityRule, model_margins
+from synth.design.stability_rule import StabilityRule, model_margins
 from synth.design.parameterisation import (
     BiquadraticParameterisation, Parameterisation, design_target, hand_start,
 )
@@ -520,7 +520,7 @@ def optimize_network(network: Any, grid: "ModelGrid | DesignProblem",
     ``network``: 'SC-1'…'SC-5', a network string, a Network or a Parameterisation.
     ``grid``: a :class:`~synth.design.problem.DesignProblem` (``fr``, ``gamma``, ``road``
     and ``rule`` default to its own), or a ModelGrid with its ``fr`` (defaults γ = 16,
-    the wheelbase road, :data:`~synth.design.stability.DEFAULT_RULE`).
+    the wheelbase road, :data:`~synth.design.stability_rule.DEFAULT_RULE`).
     ``starts``: explicit start parameter dicts (default: the hand start, and for SC-5 also
     the optima of boundary networks — on J_t all of :data:`SC5_BOUNDARY_NETWORKS`, on J_f
     the :data:`SCREEN_NETWORKS` best screened, listed in the result's ``screening`` — so

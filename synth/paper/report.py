@@ -24,7 +24,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from synth.design.stability import DEFAULT_RULE
+from synth.design.stability_rule import DEFAULT_RULE
 from synth.paper.context import PaperContext, json_safe
 from synth.paper.tables import Table, fmt
 

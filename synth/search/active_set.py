@@ -85,7 +85,7 @@ from synth.design.parameterisation import (
 from synth.design.epigraph import Z_BOUNDS, EpigraphProblem, solve_slsqp
 from synth.design.sqp import optimize_network
 from synth.design.problem import DesignProblem, as_problem, fr_rows
-from synth.design.stability import StabilityRule, confirm_slow_violations, model_margins
+from synth.design.stability_rule import StabilityRule, confirm_slow_violations, model_margins
 from synth.errors import SynthError
 from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.networks import Network

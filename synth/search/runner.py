@@ -46,7 +46,7 @@ from typing import Any, Iterable, Mapping, Protocol, Sequence
 from tqdm import tqdm
 
 from synth import __version__
-from synth.design.stability import DEFAULT_RULE
+from synth.design.stability_rule import DEFAULT_RULE
 from synth.errors import SynthError
 from synth.lti import FrequencyResponseSet, ModelGrid, version_key
 from synth.networks import NAMED_NETWORKS, Network, parse

@@ -9,7 +9,7 @@ from synth.design.closed_loop import closed_loop_eigenvalues
 from synth.design.criteria import evaluate_admittance, jf_from_response, stability
 from synth.design.problem import DesignProblem, as_problem
 from synth.design.sqp import optimize_network
-from synth.design.stability import StabilityRule, nominal_reference
+from synth.design.stability_rule import StabilityRule, nominal_reference
 from synth.errors import ParameterError
 from synth.lti import FrequencyResponseSet
 from synth.plant.synthetic import synthetic_grid

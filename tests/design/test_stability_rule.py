@@ -1,4 +1,4 @@
-"""The stability rule (synth.design.stability): clauses, loopholes, agreement across methods.
+"""The stability rule (synth.design.stability_rule): clauses, loopholes, agreement across methods.
 
 The rule's verdicts are checked against an independent computation: closed loops built
 by python-control (``feedback`` of the steer-rate plant with Y), eigenvalues by LAPACK's
@@ -20,7 +20,7 @@ from synth.design.criteria import evaluate_admittance, stability
 from synth.design.parameterisation import design_target
 from synth.design.plant_source import load_plant
 from synth.design.epigraph import OPTIMISER_SLACK, EpigraphProblem
-from synth.design.stability import (
+from synth.design.stability_rule import (
     DEFAULT_RULE, StabilityRule, judge, mode_margins, nominal_reference, slow_bounds,
 )
 from synth.errors import ParameterError

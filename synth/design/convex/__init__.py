@@ -38,7 +38,7 @@ from synth.design.criteria import (
     evaluate_admittance, jf_from_response, normalise_criterion, stability,
 )
 from synth.design.problem import as_problem
-from synth.design.stability import StabilityRule
+from synth.design.stability_rule import StabilityRule
 from synth.errors import InfeasibleError, ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.pr import is_positive_real

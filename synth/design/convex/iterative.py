@@ -82,7 +82,7 @@ from synth.design.convex.sos import even_part_matrix, nonnegative_polynomial_con
 from synth.design.convex.starts import StabilityScreen
 from synth.design.criteria import stability
 from synth.design.problem import DesignProblem, as_problem
-from synth.design.stability import DEFAULT_RULE, StabilityRule
+from synth.design.stability_rule import DEFAULT_RULE, StabilityRule
 from synth.errors import InfeasibleError, ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.pr import is_positive_real

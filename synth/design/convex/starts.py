@@ -40,7 +40,7 @@ import numpy as np
 
 from synth.design.criteria import jf_from_response, stability
 from synth.design.problem import as_problem
-from synth.design.stability import StabilityRule
+from synth.design.stability_rule import StabilityRule
 from synth.errors import ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.pr import is_positive_real

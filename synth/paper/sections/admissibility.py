@@ -15,7 +15,7 @@ from importlib import resources
 import numpy as np
 
 from synth.design.criteria import stability
-from synth.design.stability import DEFAULT_RULE
+from synth.design.stability_rule import DEFAULT_RULE
 from synth.networks import parse
 from synth.paper.context import PaperContext, json_safe
 from synth.paper.tables import Table, fmt
@@ -70,7 +70,7 @@ def run(ctx: PaperContext) -> str:
              "it an optimiser parks an oscillation just under 1 rad/s or stiffens the "
              "steering at low frequency, turning capsize into a fast divergence no rider "
              "could hold). SQP, the convex method, the search, the stable ranges and this "
-             "report call the same implementation (`synth.design.stability`).\n"]
+             "report call the same implementation (`synth.design.stability_rule`).\n"]
     rows, verdicts = [], {}
     for name, (num, den) in designs_to_judge(ctx).items():
         v = stability(ctx.problem, num, den, rule)
