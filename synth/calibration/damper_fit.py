@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from synth.calibration import parameter_set as ps
-from synth.calibration.damper import SIGMA, DamperLoop, _argmin_1d
+from synth.calibration.damper import SIGMA, STUDY, DamperLoop, _argmin_1d
 from synth.calibration.linear_models import PlantEvaluator
 from synth.errors import SynthError, TrimError
 
@@ -110,13 +110,16 @@ def residuals(res: dict[str, Any]) -> np.ndarray:
     def f(x, default=3.0):
         return x if math.isfinite(x) else default
 
-    tl, th = 0.03 * 6.1328, 0.03 * 9.1992
-    r = [f((res["band_low"] - 6.1328) / tl, 10.0), f((res["band_high"] - 9.1992) / th, 10.0),
+    lo, hi = STUDY["band_low"], STUDY["band_high"]
+    w_lo, w_hi = STUDY["low_edge"]["omega"], STUDY["high_edge"]["omega"]
+    tl, th = 0.03 * lo, 0.03 * hi
+    r = [f((res["band_low"] - lo) / tl, 10.0), f((res["band_high"] - hi) / th, 10.0),
          f((res["near_low"] - res["band_low"]) / tl, 10.0), f((res["near_high"] - res["band_high"]) / th, 10.0),
-         f((res["near_low_omega"] - 54.40) / (0.05 * 54.40)), f((res["near_high_omega"] - 28.36) / (0.03 * 28.36)),
+         f((res["near_low_omega"] - w_lo) / (0.05 * w_lo)), f((res["near_high_omega"] - w_hi) / (0.03 * w_hi)),
          f((res["A_omega"] - 47.6) / (0.03 * 47.6)), f(0.5 * (res["A_damper"] - 5.6), 3.0)]
     if math.isfinite(res["jt"]):
-        r += [(res["jt_c"] - 7.2526) / (0.05 * 7.2526), math.log(res["jt"] / 112.99) / 0.2]
+        c, J = STUDY["jt"]["c"], STUDY["jt"]["J"]
+        r += [(res["jt_c"] - c) / (0.05 * c), math.log(res["jt"] / J) / 0.2]
     else:
         r += [5.0, 5.0]
     return np.array(r, dtype=float)

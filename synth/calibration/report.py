@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from synth.calibration import parameter_set as ps
+from synth.calibration.damper import STUDY
 from synth.calibration.calibrate import FREE_PARAMETERS, _Problem, scaled_targets_of
 from synth.calibration.linear_models import PlantEvaluator
 from synth.calibration.measure import (FEASIBILITY_ROLLS, FEASIBILITY_SPEEDS, NOMINAL_DAMPER, SWEEP_SPEEDS,
@@ -224,22 +225,24 @@ def _damper_md(report: dict[str, Any]) -> str:
     if not d:
         return "not computed (the shipped artefact was not built from this parameter file)"
     b, jt, jf = d["band"], d.get("jt"), d.get("jf")
+    S = STUDY
 
     def edge(e):
         return "—" if not e else f"{e['mode']} at ({_fmt(e['roll_deg'])} deg, {_fmt(e['speed'])} m/s), {e['omega']:.2f} rad/s"
 
     rows = ["| quantity | study | ours |", "|---|---|---|",
-            f"| stable band (σ = {b['sigma']:g}) | 6.1328 ≤ c ≤ 9.1992 | {_fmt(b['low'], 5)} ≤ c ≤ {_fmt(b['high'], 5)} |",
-            f"| lower edge | wobble at (45 deg, 11 m/s), 54.40 rad/s | {edge(b.get('low_edge'))} |",
-            f"| upper edge | weave at (0 deg, 75 m/s), 28.36 rad/s | {edge(b.get('high_edge'))} |"]
+            f"| stable band (σ = {b['sigma']:g}) | {S['band_low']} ≤ c ≤ {S['band_high']} | {_fmt(b['low'], 5)} ≤ c ≤ {_fmt(b['high'], 5)} |",
+            f"| lower edge | {edge(S['low_edge'])} | {edge(b.get('low_edge'))} |",
+            f"| upper edge | {edge(S['high_edge'])} | {edge(b.get('high_edge'))} |"]
     if jt:
-        rows.append(f"| J_t optimum | c = 7.2526, J_t = 112.99 (ζ ≈ 0.009), wobble at (45 deg, 11 m/s), 54.56 rad/s "
+        rows.append(f"| J_t optimum | c = {S['jt']['c']}, J_t = {S['jt']['J']} (ζ ≈ 0.009), {edge(S['jt'])} "
                     f"| c = {jt['c']:.4f}, J_t = {jt['J']:.2f} (ζ = {jt['zeta']:.4f}), {jt['mode']} at "
                     f"({_fmt(jt['roll_deg'])} deg, {_fmt(jt['speed'])} m/s), {jt['omega']:.2f} rad/s"
                     + "".join(f"; tie: {t['mode']} at ({_fmt(t['roll_deg'])} deg, {_fmt(t['speed'])} m/s), "
                               f"{t['omega']:.2f} rad/s" for t in jt.get("ties", [])) + " |")
     if jf:
-        rows.append(f"| J_f optimum | c = 8.0695, J_f = 109.84 at (45 deg, 9 m/s), 52.97 rad/s "
+        rows.append(f"| J_f optimum | c = {S['jf']['c']}, J_f = {S['jf']['J']} at ({_fmt(S['jf']['roll_deg'])} deg, "
+                    f"{_fmt(S['jf']['speed'])} m/s), {S['jf']['omega']:.2f} rad/s "
                     f"| c = {jf['c']:.4f}, J_f = {jf['J']:.2f} at ({_fmt(jf['roll_deg'])} deg, "
                     f"{_fmt(jf['speed'])} m/s), {jf['omega']:.2f} rad/s |")
     rows += ["", f"Rule (b) at the band's ends: smallest margin to max(0, ρ_nom) + 0.05 = "
