@@ -14,38 +14,14 @@ Formulation (epigraph, so SLSQP sees smooth constraints instead of a max):
           variables that may be exactly 0, so the degenerate biquadratics are included
           (see :class:`~synth.design.parameterisation.BiquadraticParameterisation`)
 
-The epigraph problem, one SLSQP run and the independent verification are the
-optimisation core of :mod:`synth.design.epigraph`, shared with the search's active-set
-optimiser; this module adds the multi-start, the constraint generation over trims, the
-polishing restarts and SC-5's boundary starts.
-
-Eigenvalue gradients come from first-order perturbation theory, only for the mode each
-constraint picks per model (its right/left eigenvectors by inverse iteration; the matrix
-derivative is a forward difference of the cheap Hessenberg assembly, step 1e-6 in the
-variables); the closed-loop eigenvalues of each z are computed once and shared
-by the J_t and stability constraints.  For J_f the stability constraints are first left
-out and only enforced (second SLSQP run) if the unconstrained optimum is unstable.  Every start's final point
-is re-evaluated independently with :func:`synth.design.criteria.evaluate_admittance`;
-that verdict, not SLSQP's flag, decides feasibility.
-
-J_f runs use constraint generation over trims (:func:`_slsqp_active_trims`): SLSQP sees
-the J_f and stability constraints of a few active trims only, every trim is checked after
-each run and violators are added; the stored J is still the exact maximum over all
-56,000 (model, frequency) pairs and stability is checked on all 560 models.  A feasible
-J_f result is restarted from where it ended while that improves it (:func:`_polish`).
-
-SC-5's default starts on J_f: the boundary networks (:data:`SC5_BOUNDARY_NETWORKS`) are
-screened on value grids by the batched J_f and stability (:func:`_screen_network`); only
-the best :data:`SCREEN_NETWORKS` are optimised, and their optima start SC-5 (first, best
-first).  A later start whose relaxed optimum is unstable and no better than an earlier
-verified result skips its stability phase (early stop, reported in its message).
-Measured on the shipped plant (``synth optimize SC-5 --criterion Jf --method sqp``,
-2 cores, load 8.8): 20.5 s CPU, J_f = 24.8920365 (before: 174 s CPU, J_f = 24.8920403).
-
-Multi-start: the hand start (see :func:`synth.design.parameterisation.hand_start`), then
-``n_random`` spread random starts (log-uniform within a factor ``spread`` of the generic
-start, rescaled to |Y(j·33.8)| = 6.944), drawn from ``numpy.random.default_rng(seed)``,
-so results are deterministic for a fixed seed.
+The optimisation core is shared with the search: the epigraph problem, SLSQP and the
+independent verdict (:mod:`synth.design.epigraph`), constraint generation over trims
+(:mod:`synth.design.active_trims`), one start and the choice of random starts
+(:mod:`synth.design.multistart`).  This module adds the study's multi-start (the hand
+start, then ``n_random`` screened random starts from ``numpy.random.default_rng(seed)``)
+and SC-5's boundary starts: the boundary networks (:data:`SC5_BOUNDARY_NETWORKS`),
+screened on value grids by J_f (:func:`_screen_network`), optimised, and written as
+biquadratics.
 
 Example::
 
@@ -57,7 +33,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Mapping, Sequence
 
 import numpy as np
@@ -66,15 +42,14 @@ from synth.design.closed_loop import closed_loop_hessenberg, hessenberg_eigenval
 from synth.design.criteria import (
     CriterionResult, jf_from_response, normalise_criterion, stability,
 )
-from synth.design.epigraph import (
-    OPTIMISER_SLACK, EpigraphProblem, evaluate_point, solve_slsqp, verify,
-)
+from synth.design.epigraph import EpigraphProblem, evaluate_point
+from synth.design.multistart import StartOutcome, run_start, screen_starts
 from synth.design.problem import DesignProblem, as_problem
 from synth.design.stability_rule import StabilityRule, model_margins
 from synth.design.parameterisation import (
-    BiquadraticParameterisation, Parameterisation, design_target, hand_start,
+    BiquadraticParameterisation, design_target, hand_start,
 )
-from synth.errors import InfeasibleError, ParameterError, SynthError
+from synth.errors import InfeasibleError, ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid
 
 #: Networks whose admittances lie in SC-5's set, most on its boundary (d0 = 0, a2 = 0,
@@ -84,29 +59,6 @@ from synth.lti import FrequencyResponseSet, ModelGrid
 #: J_f only the best screened ones are optimised (see :func:`_boundary_starts`).
 SC5_BOUNDARY_NETWORKS = ("SC-2", "SC-3", "SC-4", "s(c,p(k,b))", "s(k,p(c,b))", "p(k,s(c,b))",
                          "p(c,s(k,b))", "p(b,s(k,c))", "p(k,c,b)")
-
-
-@dataclass
-class StartOutcome:
-    """What one start did: where it began and ended, and the independent verdict there."""
-
-    label: str
-    start: dict[str, float]
-    start_J: float | None
-    start_stable: bool
-    params: dict[str, float]
-    J: float | None
-    stable: bool
-    success: bool
-    message: str
-    iterations: int
-    evaluations: int
-    elapsed_s: float
-    worst: dict = field(default_factory=dict)
-    unstable_mode: dict | None = None
-
-    def to_dict(self) -> dict:
-        return dict(self.__dict__)
 
 
 @dataclass
@@ -142,263 +94,6 @@ class OptimizationResult:
         if self.evaluation is not None and self.evaluation.detail.get("ties"):
             out["worst_ties"] = list(self.evaluation.detail["ties"])
         return out
-
-
-def _finite(x: float) -> float | None:
-    return float(x) if math.isfinite(x) else None
-
-
-#: Constraint generation over trims (J_f only; J_t keeps every trim).  The SLSQP sees
-#: * the J_f constraints t ≥ J_m of the trims with J_m within JF_BAND of the largest at the
-#:   start (at least JF_INITIAL trims, the largest first), and
-#: * with stability enforced, the stability constraints of the STAB_INITIAL trims least
-#:   stable at the relaxed optimum (plus STAB_INITIAL // 2 least stable at the start);
-#: after each run every trim is checked and up to ACTIVE_ADD violators of each kind
-#: (J_m > t, or Re λ > −ε) are added, worst first, for at most ACTIVE_ROUNDS runs.  At a
-#: minimax optimum only a handful of trims are active (the shipped plant: wobble and weave
-#: at the grid's edges), so each iteration's QP and eigenvalues are a few % of the grid's.
-JF_BAND = 0.2
-JF_INITIAL = 24
-STAB_INITIAL = 8
-ACTIVE_ADD = 8
-ACTIVE_ROUNDS = 10
-#: A trim violates the J_f epigraph when J_m > t (1 + this): SLSQP's own feasibility tolerance.
-JF_VIOLATION_RTOL = 1e-9
-
-
-def _least_stable(problem: EpigraphProblem, z: np.ndarray, count: int) -> list[int]:
-    """Indices of the ``count`` models with the smallest stability margin at ``z`` (all models)."""
-    problem.set_active(None)
-    return np.argsort(problem.stability_margins(z), kind="stable")[:count].tolist()
-
-
-def _initial_jf_trims(problem: EpigraphProblem, z: np.ndarray) -> set[int]:
-    Jm = problem.jf_all(z)
-    order = np.argsort(-Jm, kind="stable")
-    band = int(np.count_nonzero(Jm >= (1.0 - JF_BAND) * Jm.max()))
-    return set(order[:max(JF_INITIAL, band)].tolist())
-
-
-def _slsqp_active_trims(problem: EpigraphProblem, v0: np.ndarray, max_iter: int, relaxed: np.ndarray
-                        ) -> tuple[Any, int, str]:
-    """SLSQP on growing sets of active trims (see :data:`JF_BAND`); returns (last solution,
-    total iterations, a note on the active sets).  The caller verifies the final point on
-    the whole grid independently."""
-    enforce = problem.enforce_stability
-    jf_set = _initial_jf_trims(problem, v0[:-1])
-    stab: set[int] = set()
-    if enforce:
-        stab = set(_least_stable(problem, relaxed, STAB_INITIAL))
-        stab |= set(_least_stable(problem, v0[:-1], STAB_INITIAL // 2))
-    v, nit, sol, rounds = np.array(v0, float), 0, None, 0
-    try:
-        for rounds in range(1, ACTIVE_ROUNDS + 1):
-            problem.set_jf_active(sorted(jf_set))
-            problem.set_active(sorted(stab) if enforce else None)
-            # one iteration budget (max_iter) for all rounds together, at least 10 per round
-            sol = solve_slsqp(problem, v, max(10, max_iter - nit))
-            nit += int(sol.nit)
-            z, t = sol.x[:-1], sol.x[-1] * problem.t0
-            Jm = problem.jf_all(z)
-            new_jf = [int(i) for i in np.argsort(-Jm, kind="stable")
-                      if Jm[i] > t * (1 + JF_VIOLATION_RTOL) and int(i) not in jf_set][:ACTIVE_ADD]
-            new_stab: list[int] = []
-            if enforce:
-                problem.set_active(None)
-                margins = problem.stability_margins(z)
-                new_stab = [int(i) for i in np.argsort(margins, kind="stable")
-                            if margins[i] < 0 and int(i) not in stab][:ACTIVE_ADD]
-            if not (new_jf or new_stab) or nit >= max_iter:
-                break
-            jf_set |= set(new_jf)
-            stab |= set(new_stab)
-            # warm start from the end point if it improved J_f over the whole grid (and, with
-            # stability enforced, is stable); else from v0 again: an end point found without
-            # some trims can lie far inside their bad region (p(k,s(c,b)) on the shipped
-            # plant, always warm: 41.3 instead of 24.9)
-            J_start = problem.jf_all(v0[:-1]).max()
-            stable_end = not enforce or margins.min() >= -OPTIMISER_SLACK
-            v = (np.append(z, Jm.max() / problem.t0) if Jm.max() < J_start and stable_end
-                 else np.array(v0, float))
-    finally:
-        problem.set_jf_active(None)
-        problem.set_active(None)
-    note = f"{len(jf_set)} J_f trims" + (f", {len(stab)} stability trims" if enforce else "")
-    return sol, nit, f"{note}, {rounds} round(s)"
-
-
-#: After a feasible J_f run, SLSQP is restarted from where it ended (fresh quasi-Newton
-#: model) up to POLISH_ROUNDS times while J drops by more than POLISH_RTOL relative: on the
-#: epigraph of a max over 560 trims it often stops early (SC-2 on the shipped plant:
-#: 28.3575 after the first run, 28.3318 after one restart).
-POLISH_ROUNDS = 3
-POLISH_RTOL = 1e-7
-#: A start whose result is more than this (relative) above an earlier start's verified
-#: best is not polished: restarts gain ~0.1–1 % (measured), not enough to matter.
-POLISH_WITHIN = 0.02
-
-
-def _solve(problem: EpigraphProblem, v0: np.ndarray, max_iter: int, enforce: bool,
-           relaxed: np.ndarray) -> tuple[np.ndarray, bool, str, int, str]:
-    """One SLSQP solve from v0: (z, success, message, iterations, note).  J_f with
-    ``enforce``: stability on the active trims, ``relaxed`` seeding them."""
-    problem.enforce_stability = enforce
-    try:
-        if problem.criterion == "Jf":
-            sol, nit, active = _slsqp_active_trims(problem, v0, max_iter, relaxed)
-            note = f" (active trims: {active})"
-        else:
-            sol, note = solve_slsqp(problem, v0, max_iter), ""
-            nit = int(sol.nit)
-        return sol.x[:-1], bool(sol.success), str(sol.message), nit, note
-    except (SynthError, np.linalg.LinAlgError, ValueError) as exc:
-        return v0[:-1], False, f"optimiser failed: {exc}", 0, ""
-
-
-def _polish(problem: EpigraphProblem, z: np.ndarray, final: CriterionResult, max_iter: int
-            ) -> tuple[np.ndarray, CriterionResult, int, int]:
-    """J_f: restart SLSQP from a verified feasible z (see :data:`POLISH_ROUNDS`), relaxed
-    first and, if that ends unstable, with the stability constraints on active trims.
-    Returns (z, evaluation, iterations, restarts that improved)."""
-    nit_total, gained = 0, 0
-    for _ in range(POLISH_ROUNDS):
-        problem.t0 = final.J                       # τ = 1 at the restart, as for a fresh start
-        v = np.append(z, 1.0)
-        best = None
-        for enforce in (False, True):
-            zn, _, _, nit, _ = _solve(problem, v, max_iter, enforce, z)
-            nit_total += nit
-            cand, ok = verify(problem, zn)
-            if ok:
-                best = (zn, cand)
-                break
-        if best is None or not best[1].J < final.J * (1 - POLISH_RTOL):
-            break
-        z, final = best
-        gained += 1
-    return z, final, nit_total, gained
-
-
-#: A start that ends outside the stability rule by less than this margin (1/s) gets one
-#: more constrained run from its end point (see :func:`_run_start`).
-REPAIR_MARGIN = 0.05
-
-
-def _repairable(final: CriterionResult) -> bool:
-    st = final.stability
-    return st is not None and not st.admissible and st.margin > -REPAIR_MARGIN
-
-
-def _run_start(problem: EpigraphProblem, label: str, z0: np.ndarray, max_iter: int) -> StartOutcome:
-    """One SLSQP run.  For J_f the stability constraints are first left out (J_f alone is
-    ~100× cheaper than the eigenvalues); if the independent check finds the result stable,
-    the constraints were inactive there and it is also a local optimum of the constrained
-    problem; otherwise the run is repeated from the same start with them enforced on the
-    active trims only (:func:`_slsqp_active_trims`).  A feasible J_f result is then
-    polished by restarts (:func:`_polish`)."""
-    target = problem.target
-    t_start = time.perf_counter()
-    ev0 = problem.evaluations
-    start_eval, start_ok = verify(problem, z0)
-    J0 = start_eval.J if (start_eval.stable and math.isfinite(start_eval.J)) else None
-    problem.t0 = J0 if J0 is not None else (
-        max(start_eval.J, 1.0) if math.isfinite(start_eval.J) else 1e3)
-    v0 = np.append(z0, 1.0 if J0 is not None else 2.0)
-    phases = [False, True] if problem.criterion == "Jf" else [True]
-    nit_total, note = 0, ""
-    z = z0
-    early = ""
-    for enforce in phases:
-        z, success, message, nit, note = _solve(problem, v0, max_iter, enforce, z)
-        nit_total += nit
-        final, feasible = verify(problem, z)
-        if feasible:
-            break
-        incumbent = problem.incumbent
-        if not enforce and incumbent is not None and final.J >= incumbent:
-            # early stop: the relaxed optimum is unstable and already no better than a
-            # feasible result of an earlier start; adding constraints from the same start
-            # is not expected to end lower (a heuristic, reported as such)
-            early = (f"; stopped early: relaxed optimum J = {final.J:.6g} (unstable) ≥ best "
-                     f"so far {incumbent:.6g}, stability phase skipped")
-            break
-    repaired = ""
-    if not feasible and not early and problem.enforce_stability and _repairable(final):
-        # the budget ran out just outside the rule (typically a few 1e-4 1/s on one trim):
-        # one more constrained run from the end point, with a fresh budget
-        problem.t0 = max(final.J, 1e-9) if math.isfinite(final.J) else problem.t0
-        z2, success, message, nit, note = _solve(problem, np.append(z, 1.0), max_iter, True, z)
-        nit_total += nit
-        cand, ok = verify(problem, z2)
-        if ok:
-            z, final, feasible = z2, cand, True
-            repaired = "; repaired by one more constrained run from its end point"
-    mode = ("stability constraints enforced" if problem.enforce_stability
-            else "stability constraints not enforced" if early
-            else "stability constraints inactive (verified)") + note + early + repaired
-    far = problem.incumbent is not None and final.J > problem.incumbent * (1 + POLISH_WITHIN)
-    if feasible and problem.criterion == "Jf" and far:
-        mode += f"; not polished (more than {POLISH_WITHIN:.0%} above the best so far)"
-    elif feasible and problem.criterion == "Jf":
-        z, final, nit, gained = _polish(problem, z, final, max_iter)
-        nit_total += nit
-        if gained:
-            mode += f"; improved by {gained} restart(s)"
-    if J0 is not None and start_ok and not (feasible and final.J <= J0):
-        # never report worse than a feasible start: SLSQP can end worse (or infeasible)
-        mode += (f"; kept the start (SLSQP ended at J = {final.J:.6g})" if feasible
-                 else "; kept the start (SLSQP ended infeasible)")
-        z, final, feasible = z0, start_eval, True
-    lo, hi = target.bounds
-    at_bounds = [name for name, zi in zip(target.names, z) if zi <= lo + 1e-6 or zi >= hi - 1e-6]
-    return StartOutcome(
-        label=label, start=target.params(z0), start_J=J0, start_stable=start_eval.stable,
-        params=target.params(z), J=_finite(final.J), stable=bool(feasible), success=success,
-        message=f"{message}; {mode}" + (f"; at bounds: {at_bounds}" if at_bounds else ""),
-        iterations=nit_total, evaluations=problem.evaluations - ev0,
-        elapsed_s=time.perf_counter() - t_start, worst=dict(final.worst),
-        unstable_mode=None if final.stability is None or final.stability.stable
-        else final.stability.to_dict())
-
-
-def _screened_random_starts(target: Parameterisation, design: DesignProblem, criterion: str,
-                            rng: np.random.Generator, n_random: int, spread: float,
-                            screen: int | None) -> list[tuple[str, np.ndarray]]:
-    """``n_random`` starts picked from a pool of random candidates (deterministic in rng).
-
-    The pool is ranked by the criterion (J_f batched, no stability; J_t with its
-    eigenvalues); candidates are then taken in rank order, stable ones first (stability is
-    checked by eigenvalues only for as many as needed), and spread apart: a candidate
-    within a factor 1.5 in every parameter of one already taken is skipped.
-    """
-    if n_random == 0:
-        return []
-    pool_size = max(screen if screen is not None else
-                    (16 if criterion == "Jf" else 3) * n_random, n_random)
-    pool = np.clip(np.array(target.random_starts(rng, pool_size, spread)), *target.bounds)
-    if criterion == "Jf":
-        score = jf_from_response(target.response(pool, design.fr.omega), design).J
-        stable_of = {}
-    else:
-        score, stable_of = np.empty(pool_size), {}
-        for i, z in enumerate(pool):
-            res = evaluate_point(target, z, design, "Jt")
-            score[i] = res.J
-            stable_of[i] = res.stable
-    order = np.argsort(score, kind="stable")
-    chosen: list[int] = []
-    fallback: list[int] = []
-    for i in order:
-        if len(chosen) == n_random:
-            break
-        if any(np.all(np.abs(pool[i] - pool[j]) < math.log(1.5)) for j in chosen + fallback):
-            continue
-        if i not in stable_of:
-            num, den = target.admittance(pool[i])
-            stable_of[i] = stability(design, num, den).stable
-        (chosen if stable_of[i] else fallback).append(int(i))
-    picked = (chosen + fallback)[:n_random]
-    return [(f"random {k} (best of {pool_size} screened)", pool[i]) for k, i in enumerate(picked)]
 
 
 #: SC-5 on J_f: the boundary networks are only *starts*, so instead of optimising all
@@ -563,13 +258,14 @@ def optimize_network(network: Any, grid: "ModelGrid | DesignProblem",
         # J_f: the boundary optima first, best first, so early stopping has an incumbent
         start_list = boundary + start_list if criterion == "Jf" else start_list + boundary
     rng = np.random.default_rng(seed)
-    start_list += _screened_random_starts(target, design, criterion, rng, n_random, spread,
-                                          screen)
+    start_list += [(label, z) for label, z, _ in
+                   screen_starts(target, design, criterion, rng, n_random, spread=spread,
+                                 pool_size=screen)]
 
     outcomes = []
     problem.incumbent = None
     for label, z0 in start_list:
-        outcomes.append(_run_start(problem, label, z0, max_iter))
+        outcomes.append(run_start(problem, label, z0, max_iter))
         if outcomes[-1].stable and outcomes[-1].J is not None:
             problem.incumbent = min(outcomes[-1].J, problem.incumbent or math.inf)
     good = [o for o in outcomes if o.stable]

@@ -10,20 +10,21 @@ solved on a small *active set* of trims and checked on the whole grid:
    (:meth:`Parameterisation.random_starts`) are scored by the batched J_f on all 56,000
    (trim, frequency) pairs (no eigenvalues); the ``n_starts`` best distinct ones (no two
    within a factor 1.5 in every value) and the hand start are kept, best score first.
-2. **Relaxed solve** — :func:`synth.design.sqp.optimize_network` (J_f first without, then
-   if needed with the stability constraints) on the sub-grid of active trims only.
-3. **Full check** — J_f on all 56,000 pairs and the closed-loop eigenvalues of all 560
-   trims.  If no trim outside the set exceeds the relaxed J (relative 1e-9) and every
-   trim is stable, the relaxed optimum is feasible for the full problem with the same
-   J, hence a local optimum of it (its feasible set is a subset of the relaxation's).
-   Otherwise the violating trims (and those within ``NEAR_RTOL`` of the worst) join the
-   set and step 2 restarts from the relaxed optimum; at most ``MAX_ROUNDS`` rounds.
-   Every start is first taken this way with J_f alone; the starts whose J_f optimum is
-   unstable somewhere are then resumed (second pass, best start score first, at most
-   ``MAX_CONSTRAINED`` of them) with the stability constraints on the active trims, which
-   by then include the unstable trims found: from that J_f optimum, and while no stable
-   design is known, if none is found from there, from the start point (J_f alone can run
-   to the bounds); while none is known, at most ``MAX_FAILURES`` starts may fail.
+2. **Pass 1, J_f alone** — constraint generation over trims
+   (:func:`synth.design.active_trims.solve_on_active_trims`, the optimisation core shared
+   with :mod:`synth.design.sqp`): SLSQP on the family's active J_f trims, then J_f on all
+   56,000 pairs and the stability rule on all 560 trims; trims whose J_m exceeds the
+   relaxed J (and those within ``NEAR_RTOL`` of the worst) join the set, and the solve
+   repeats, at most ``MAX_ROUNDS`` rounds.  An optimum that satisfies the rule everywhere
+   with no J_f violator is a local optimum of the full problem (its feasible set is a
+   subset of the relaxation's).  One that fails the rule is deferred, its failing trims
+   added to the family's stability set.
+3. **Pass 2, the stability stage** — the deferred starts (best start score first, at most
+   ``MAX_CONSTRAINED``) are resumed by :func:`synth.design.multistart.run_start`, the same
+   local optimisation SQP runs per start, with the family's active trims: from the J_f
+   optimum, and while no stable design is known, if none is found from there, from the
+   start point (J_f alone can run to the bounds); while none is known, at most
+   ``MAX_FAILURES`` starts may fail.
 4. **Pruning** (heuristics, they only save time): a start whose relaxed optimum is no
    better (to ``PRUNE_RTOL``) than the best fully verified design so far is abandoned
    before its full check (a relaxation's value never exceeds the full problem's at the
@@ -74,19 +75,13 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from synth.design.closed_loop import closed_loop_eigenvalues
-from synth.design.criteria import (
-    evaluate_admittance, jf_from_response,
-)
-from synth.design.parameterisation import (
-    MATCH_FREQUENCY, Parameterisation, design_target, hand_start,
-)
-# the optimisation core shared with synth.design.sqp (the J_f epigraph problem, SLSQP)
-from synth.design.epigraph import Z_BOUNDS, EpigraphProblem, solve_slsqp
-from synth.design.sqp import optimize_network
+from synth.design.active_trims import ActiveTrims, GridCheck, check_grid, solve_on_active_trims
+from synth.design.criteria import evaluate_admittance
+from synth.design.epigraph import Z_BOUNDS, EpigraphProblem
+from synth.design.multistart import jf_scores, run_start, screen_starts
+from synth.design.parameterisation import MATCH_FREQUENCY, Parameterisation, design_target
 from synth.design.problem import DesignProblem, as_problem, fr_rows
-from synth.design.stability_rule import StabilityRule, confirm_slow_violations, model_margins
-from synth.errors import SynthError
+from synth.design.stability_rule import StabilityRule
 from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.networks import Network
 from synth.search.compiled import fast_target
@@ -98,12 +93,8 @@ INITIAL_ACTIVE = 8
 #: Trims within this relative distance of the worst J_m join the set with the violators
 #: (they are about to become active; adding them early saves rounds).
 NEAR_RTOL = 0.02
-#: At most this many J_f violators and this many unstable trims are added per round.
-ADD_PER_ROUND = 8
 #: Relaxed-solve / full-check rounds per start.
 MAX_ROUNDS = 6
-#: A trim outside the set "violates" J_f when it exceeds the relaxed J by more than this.
-J_RTOL = 1e-9
 #: A start is abandoned once its relaxed J is within this relative distance of the best
 #: verified J (it could improve on it by less than that; criteria.TIE_RTOL likewise
 #: treats trims this close as tied).
@@ -120,11 +111,6 @@ MAX_FAILURES = 3
 #: Relaxed J_f-only optima this close (factor, every value) to one already followed are
 #: the same optimum: the start is abandoned as a repeat.
 SAME_POINT_FACTOR = 1.01
-#: Largest shift (in log value; element i of n moves by i/n of it, so every ratio of two
-#: values changes) of a candidate whose admittance has a pole exactly on a design frequency.
-RESONANCE_NUDGE = 0.01
-#: Two starts closer than this factor in every value are the same start.
-DISTINCT_FACTOR = 1.5
 #: Stability-stage budget (second pass) when the family has parent starts.  With 2, the
 #: second start improved no family of a 30-family sample of 4–6 elements on the shipped
 #: plant and cost a fifth of the CPU time at 6 elements (measured, seed 4).
@@ -151,31 +137,20 @@ WARM_KEEP = 1
 
 
 @dataclass
-class _Check:
-    """The full-grid verdict at one point: per-trim J_f, per-trim stability-rule margin
-    (1/s, ≥ 0 where the rule holds; +inf for trims not computed)."""
-
-    J: float
-    Jm: np.ndarray
-    margin: np.ndarray
-
-    @property
-    def stable(self) -> bool:
-        return bool(np.all(self.margin >= 0))
-
-
-@dataclass
 class _Family:
-    """State shared by the starts of one family: plant, active trims, sub-problem cache."""
+    """State shared by the starts of one family: the plant, the epigraph problem and the
+    active trims (shared by every start, so later starts usually need one check)."""
 
     target: Parameterisation
     problem: DesignProblem
     max_iter: int
-    active: set[int] = field(default_factory=set)
-    subsets: dict[tuple[int, ...], DesignProblem] = field(default_factory=dict)
+    trims: ActiveTrims = field(default_factory=ActiveTrims)
     full_checks: int = 0
     #: J_f-only relaxed optima already followed (a start reaching one again is a repeat)
     seen: list[np.ndarray] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.epigraph = EpigraphProblem(self.target, self.problem, "Jf")
 
     def repeats(self, z: np.ndarray) -> bool:
         return any(np.all(np.abs(z - s) < math.log(SAME_POINT_FACTOR)) for s in self.seen)
@@ -192,39 +167,21 @@ class _Family:
     def rule(self) -> StabilityRule:
         return self.problem.rule
 
-    def sub_problem(self) -> DesignProblem:
-        """The design problem on the active trims (its slow-mode bounds the full grid's)."""
-        idx = tuple(sorted(self.active))
-        hit = self.subsets.get(idx)
-        if hit is None:
-            hit = self.subsets[idx] = self.problem.subset(list(idx))
-        return hit
+    @property
+    def active(self) -> set[int]:
+        """Every trim with a constraint in the relaxed problems."""
+        return self.trims.jf | self.trims.stability
 
     def jf_per_trim(self, z: np.ndarray) -> np.ndarray:
         """max over frequencies of W/|1 + jωYG| for every trim (all 560 × 100 pairs)."""
-        t = self.problem.jf_tables
-        Y = self.target.response(z[None, :], self.fr.omega)[0]
-        return (t.W / np.abs(1.0 + Y[None, :] * t.H)).max(axis=1)
+        return self.epigraph.jf_all(z)
 
-    def check(self, z: np.ndarray) -> _Check:
-        """J_f on every pair and the eigenvalues of every trim, unless the active trims'
-        own eigenvalues already show an unstable one (then only those: the verdict is
-        "unstable" either way, and those trims are in the set already)."""
-        num, den = self.target.admittance(z)
-        Jm = self.jf_per_trim(z)
-        idx = np.fromiter(sorted(self.active), int)
-        bounds = self.problem.slow_bound
-        margin = np.full(len(self.grid), np.inf)
-        sub = self.sub_problem()
-        ev = confirm_slow_violations(sub, num, den, closed_loop_eigenvalues(sub, num, den),
-                                     bounds[idx], self.rule)
-        margin[idx] = model_margins(ev, bounds[idx], self.rule)[0]
-        if not np.any(margin[idx] < 0):
-            self.full_checks += 1
-            ev = closed_loop_eigenvalues(self.problem, num, den)
-            ev = confirm_slow_violations(self.problem, num, den, ev, bounds, self.rule)
-            margin = model_margins(ev, bounds, self.rule)[0]
-        return _Check(J=float(Jm.max()), Jm=Jm, margin=margin)
+    def check(self, z: np.ndarray) -> GridCheck:
+        """J_f on every pair and the rule on every trim (the active stability trims first:
+        if one fails, the others are not computed)."""
+        out = check_grid(self.target, self.problem, z, trims=self.trims)
+        self.full_checks += out.complete
+        return out
 
 
 def fr_subset(fr: FrequencyResponseSet, index) -> FrequencyResponseSet:
@@ -232,119 +189,62 @@ def fr_subset(fr: FrequencyResponseSet, index) -> FrequencyResponseSet:
     return fr_rows(fr, np.asarray(index))
 
 
-def screened_starts(target: Parameterisation, problem: "DesignProblem | FrequencyResponseSet",
+def screened_starts(target: Parameterisation, problem: DesignProblem,
                     rng: np.random.Generator, n_starts: int, spread: float = 10.0
                     ) -> list[tuple[str, np.ndarray, float]]:
     """(label, z, J_f) of the hand start and the ``n_starts`` best distinct random
-    candidates of a pool of ``POOL_PER_START·n_starts``, best J_f first (no eigenvalues)."""
-    label, params = hand_start(target)
-    bounds = getattr(target, "bounds", Z_BOUNDS)
-    hand = np.clip(target.z_from(params), *bounds)
-    pool = np.empty((0, target.size))
-    if n_starts > 0:
-        pool = np.clip(np.array(target.random_starts(rng, POOL_PER_START * n_starts, spread)),
-                       *bounds)
-    cands = np.vstack([hand[None, :], pool])
-    fr = problem.fr if isinstance(problem, DesignProblem) else problem   # or a response set
-    Y = target.response(cands, fr.omega)
-    bad = ~np.all(np.isfinite(Y), axis=1)
-    if bad.any():
-        # a pole of Y exactly on a design frequency (the generic start of p(c,s(k,b))
-        # has k/b = 1000, resonating at 10^1.5 rad/s, a design frequency): move it off.
-        # (A zero there, as s(b1,p(k,b2))'s, is finite: Y = 0, the open-circuit limit.)
-        cands[bad] += RESONANCE_NUDGE * np.arange(1, target.size + 1) / target.size
-        Y[bad] = target.response(cands[bad], fr.omega)
-        bad = ~np.all(np.isfinite(Y), axis=1)
-    score = np.full(len(cands), np.inf)
-    if (~bad).any():
-        score[~bad] = jf_from_response(Y[~bad], problem).J
-    order = [i for i in [0] + [int(i) for i in np.argsort(score[1:], kind="stable") + 1]
-             if math.isfinite(score[i])]
-    kept: list[int] = []
-    for i in order:
-        if len(kept) == n_starts + 1:
-            break
-        if i and any(np.all(np.abs(cands[i] - cands[j]) < math.log(DISTINCT_FACTOR))
-                     for j in kept):
-            continue
-        kept.append(i)
-    kept.sort(key=lambda i: (score[i], i))
-    return [(label if i == 0 else f"random (best {rank} of {len(pool)} screened)",
-             cands[i], float(score[i])) for rank, i in enumerate(kept)]
+    candidates of a pool of ``POOL_PER_START·n_starts``, best J_f first (no eigenvalues):
+    :func:`synth.design.multistart.screen_starts`."""
+    return screen_starts(target, problem, "Jf", rng, n_starts, spread=spread,
+                         pool_size=POOL_PER_START * n_starts, include_hand=True,
+                         prefer_stable=False)
 
 
-def _jf_relaxed(fam: _Family, z0: np.ndarray) -> np.ndarray:
-    """J_f-only SLSQP on the active trims from ``z0`` (no eigenvalues): the epigraph
-    problem of :mod:`synth.design.sqp` with its stability constraints left out."""
-    problem = EpigraphProblem(fam.target, fam.sub_problem(), "Jf")
-    problem.enforce_stability = False
-    problem.t0 = max(float(problem.jf_models(z0, False)[0].max()), 1e-9)
-    try:
-        sol = solve_slsqp(problem, np.append(z0, 1.0), fam.max_iter)
-    except (SynthError, np.linalg.LinAlgError, ValueError):
-        return z0
-    z = np.clip(sol.x[:-1], *getattr(fam.target, "bounds", Z_BOUNDS))
-    # SLSQP may end worse than it began (line-search failure): keep the better point
-    better = problem.jf_models(z, False)[0].max() <= problem.jf_models(z0, False)[0].max()
-    return z if better else z0
-
-
-def _constrained_relaxed(fam: _Family, z0: np.ndarray) -> tuple[np.ndarray, bool]:
-    """:func:`optimize_network` (J_f with the stability constraints) on the active trims."""
-    res = optimize_network(fam.target, fam.sub_problem(), criterion="Jf",
-                           starts=[fam.target.params(z0)], n_random=0,
-                           max_iter=fam.max_iter, raise_if_infeasible=False)
-    return fam.target.z_from(res.params), bool(res.stable and res.J is not None)
-
-
-def _solve_start(fam: _Family, z0: np.ndarray, best_J: float | None,
+def _solve_start(fam: _Family, label: str, z0: np.ndarray, best_J: float | None,
                  constrained: bool = False) -> dict[str, Any]:
-    """Rounds of relaxed solve + full check from ``z0`` (see the module docstring).
+    """One start (see the module docstring).
 
-    Each round first solves J_f alone on the active trims; only when that optimum is
-    unstable on the whole grid are the stability constraints brought in (on the active
-    trims, the unstable ones added).  A relaxed optimum no better than ``best_J`` ends
-    the start: more constraints can only raise it."""
-    z, last, relaxed_J, first = z0, None, None, not constrained
-    for rounds in range(1, MAX_ROUNDS + 1):
-        if constrained:
-            z, ok = _constrained_relaxed(fam, z)
-            if not ok:
-                return {"status": "unstable on the active trims", "rounds": rounds, "z": z}
-        else:
-            z = _jf_relaxed(fam, z)
-            if first and rounds == 1:
-                if fam.repeats(z):
-                    return {"status": "repeat (an earlier start's optimum)", "rounds": rounds,
-                            "z": z}
-                fam.seen.append(z)
-        idx = np.fromiter(sorted(fam.active), int)
-        relaxed_J = float(fam.jf_per_trim(z)[idx].max())
+    Pass 1 (``constrained`` False): J_f alone by constraint generation over the family's
+    trims, each round's point judged by the rule on every trim; an unstable optimum is
+    "deferred".  The stability stage: :func:`synth.design.multistart.run_start` with the
+    family's trims.  A relaxed optimum no better than ``best_J`` ends the start: more
+    constraints can only raise it."""
+    epi = fam.epigraph
+    if constrained:
+        epi.incumbent = best_J
+        out = run_start(epi, label, z0, fam.max_iter, trims=fam.trims)
+        z = fam.target.z_from(out.params)
+        if not out.stable or out.J is None:
+            return {"status": "unstable on the active trims", "rounds": out.rounds, "z": z}
+        return {"status": "converged", "rounds": out.rounds, "z": z, "J": float(out.J),
+                "relaxed_J": float(out.J)}
+    epi.enforce_stability = False
+    epi.t0 = max(float(epi.jf_all(z0).max()), 1e-9)
+
+    def stop(rounds: int, z: np.ndarray, relaxed_J: float) -> str | None:
+        if rounds == 1:
+            if fam.repeats(z):
+                return "repeat (an earlier start's optimum)"
+            fam.seen.append(z)
         if best_J is not None and relaxed_J >= best_J * (1 - PRUNE_RTOL):
-            return {"status": "pruned (relaxed J no better than the best)", "rounds": rounds,
-                    "z": z, "relaxed_J": relaxed_J}
-        last = fam.check(z)
-        over = np.flatnonzero(last.Jm > relaxed_J * (1 + J_RTOL))
-        if over.size == 0 and last.stable:
-            return {"status": "converged", "rounds": rounds, "z": z, "check": last,
-                    "relaxed_J": relaxed_J}
-        # trims violating the rule or within σ of it join the active set
-        unstable = np.flatnonzero(last.margin < fam.rule.sigma)
-        fam.active |= _worst(over, -last.Jm) | _worst(unstable, last.margin)
-        fam.active |= set(np.flatnonzero(last.Jm >= (1 - NEAR_RTOL) * last.J).tolist())
-        if unstable.size and not constrained:
-            if first:                   # the stability stage waits for the second pass
-                return {"status": "deferred", "rounds": rounds, "z": z,
-                        "relaxed_J": relaxed_J}
-            constrained = True
-    status = "round limit" + (" (stable)" if last is not None and last.stable else "")
-    return {"status": status, "rounds": MAX_ROUNDS, "z": z, "check": last,
-            "relaxed_J": relaxed_J}
+            return "pruned (relaxed J no better than the best)"
+        return None
 
-
-def _worst(idx: np.ndarray, key: np.ndarray) -> set[int]:
-    """The ``ADD_PER_ROUND`` entries of ``idx`` with the smallest ``key``."""
-    return set(idx[np.argsort(key[idx], kind="stable")][:ADD_PER_ROUND].tolist())
+    res = solve_on_active_trims(epi, np.append(z0, 1.0), fam.max_iter, fam.trims,
+                                check_stability=True, stop_when_unstable=True,
+                                near_rtol=NEAR_RTOL, max_rounds=MAX_ROUNDS, stop=stop)
+    if res.check is not None:
+        fam.full_checks += res.check.complete
+    out = {"rounds": res.rounds, "z": res.z, "relaxed_J": res.relaxed_J}
+    if res.status.startswith("stopped: "):
+        return out | {"status": res.status[len("stopped: "):]}
+    if res.status == "unstable":
+        return out | {"status": "deferred"}
+    stable = res.check is not None and res.check.complete and res.check.stable
+    if res.status == "converged" and stable:
+        return out | {"status": "converged", "J": res.check.J}
+    return out | {"status": "round limit" + (" (stable)" if stable else ""),
+                  "J": res.check.J if stable else None}
 
 
 def parent_starts(target: Parameterisation, problem: "DesignProblem | FrequencyResponseSet",
@@ -392,16 +292,14 @@ def parent_starts(target: Parameterisation, problem: "DesignProblem | FrequencyR
     return limits, screened
 
 
-def _scores(target: Parameterisation, problem: "DesignProblem | FrequencyResponseSet",
-            cands: np.ndarray
-            ) -> np.ndarray:
+def _scores(target: Parameterisation, problem: DesignProblem, cands: np.ndarray) -> np.ndarray:
     """J_f of each candidate on all pairs (inf where Y is not finite)."""
-    fr = problem.fr if isinstance(problem, DesignProblem) else problem   # or a response set
-    Y = target.response(cands, fr.omega)
-    ok = np.all(np.isfinite(Y), axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        Y = target.response(cands, problem.fr.omega)
     score = np.full(len(cands), np.inf)
+    ok = np.all(np.isfinite(Y), axis=1)
     if ok.any():
-        score[ok] = jf_from_response(Y[ok], problem).J
+        score[ok] = jf_scores(target, problem, cands[ok])[0]
     return score
 
 
@@ -440,8 +338,8 @@ def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyRe
     first = min(limits + warm + starts[:1], key=lambda s: s[2])[1]
     # pass 1 (J_f alone) is cheap: every start takes it, the parents' ones too
     starts = sorted(starts + warm, key=lambda s: s[2])
-    fam.active = set(np.argsort(-fam.jf_per_trim(first), kind="stable")
-                     [:INITIAL_ACTIVE].tolist())
+    fam.trims.jf = set(np.argsort(-fam.jf_per_trim(first), kind="stable")
+                       [:INITIAL_ACTIVE].tolist())
     best: tuple[float, np.ndarray] | None = None
     records: list[dict[str, Any]] = []
     # the parents' designs themselves (at the limit): the best stable one is the first
@@ -461,17 +359,16 @@ def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyRe
     def run(label: str, z0: np.ndarray, score: float, constrained: bool) -> dict[str, Any]:
         nonlocal best
         t0 = time.perf_counter()
-        out = _solve_start(fam, z0, None if best is None else best[0], constrained)
-        check = out.get("check")
-        # only these statuses carry a full check made at out["z"] itself
+        out = _solve_start(fam, label, z0, None if best is None else best[0], constrained)
+        # only these statuses carry a whole-grid verdict made at out["z"] itself
         ok = out["status"] in ("converged", "round limit (stable)")
-        if ok and (best is None or check.J < best[0]):
-            best = (check.J, out["z"])
+        if ok and (best is None or out["J"] < best[0]):
+            best = (out["J"], out["z"])
         records.append({"label": label + (" (stability stage)" if constrained else ""),
                         "start": target.params(z0), "start_J_f": score,
                         "status": out["status"], "rounds": out["rounds"],
                         "relaxed_J": out.get("relaxed_J"),
-                        "J": check.J if ok else None, "stable": bool(ok),
+                        "J": out["J"] if ok else None, "stable": bool(ok),
                         "params": target.params(out["z"]),
                         "elapsed_s": time.perf_counter() - t0})
         return out

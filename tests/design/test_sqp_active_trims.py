@@ -3,7 +3,9 @@
 import numpy as np
 import pytest
 
+import synth.design.active_trims as active_trims
 import synth.design.epigraph as epigraph
+import synth.design.multistart as multistart
 import synth.design.sqp as sqp
 from synth.design.closed_loop import closed_loop_hessenberg, hessenberg_eigenvalues
 from synth.design.criteria import evaluate_network
@@ -26,8 +28,8 @@ def test_active_trims_reach_the_full_problems_optimum(grid, fr, net, monkeypatch
     (ftol 1e-7 on J/J₀) amplified by the different iteration paths; and the active-trims
     result is independently stable on every model."""
     fast = sqp.optimize_network(net, grid, fr, "Jf", n_random=0)
-    monkeypatch.setattr(sqp, "JF_INITIAL", 10 ** 6)       # every trim active from the start
-    monkeypatch.setattr(sqp, "STAB_INITIAL", 10 ** 6)
+    monkeypatch.setattr(active_trims, "JF_INITIAL", 10 ** 6)   # every trim active from the start
+    monkeypatch.setattr(active_trims, "STAB_INITIAL", 10 ** 6)
     full = sqp.optimize_network(net, grid, fr, "Jf", n_random=0)
     assert fast.stable and full.stable
     assert fast.J == pytest.approx(full.J, rel=1e-5)
@@ -46,11 +48,13 @@ def test_violated_trims_are_added(grid, fr):
     z0 = target.z_from({"b": 0.3, "k": 900.0, "c": 12.0})
     problem.t0 = float(problem.jf_all(z0).max())
     problem.enforce_stability = False
-    sol, nit, note = sqp._slsqp_active_trims(problem, np.append(z0, 1.0), 100, z0)
-    z, t = sol.x[:-1], sol.x[-1] * problem.t0
+    worst = int(np.argmax(problem.jf_all(z0)))
+    trims = active_trims.ActiveTrims(jf={(worst + 1) % len(grid)})
+    out = active_trims.solve_on_active_trims(problem, np.append(z0, 1.0), 100, trims)
     assert problem.jf_active is None and problem.active is None      # restored
-    assert problem.jf_all(z).max() <= t * (1 + 1e-6)
-    assert "J_f trims" in note and nit > 0
+    assert out.status == "converged" and out.rounds > 1 and out.iterations > 0
+    assert worst in trims.jf or problem.jf_all(out.z)[worst] <= out.relaxed_J * (1 + 1e-9)
+    assert problem.jf_all(out.z).max() <= out.relaxed_J * (1 + 1e-6)
 
 
 def test_restart_polish_never_worse(grid, fr):
@@ -59,7 +63,7 @@ def test_restart_polish_never_worse(grid, fr):
     z = target.z_from({"k": 300.0, "c": 8.0, "b": 0.2})
     final, ok = epigraph.verify(problem, z)
     assert ok
-    z2, final2, _, _ = sqp._polish(problem, z, final, 50)
+    z2, final2, _, _ = multistart._polish(problem, z, final, 50)
     assert final2.stable and final2.J <= final.J
 
 

@@ -90,8 +90,12 @@ def test_a_start_resonating_on_a_design_frequency_is_moved_off_it(plant, monkeyp
     assert poles, "no start with its pole exactly on 10^1.5 rad/s"
     pole = poles[0]
     z = target.z_from(pole)
-    monkeypatch.setattr(active_set, "hand_start", lambda t: ("generic", pole))
-    starts = active_set.screened_starts(target, fr, np.random.default_rng(0), 2)
+    from synth.design import multistart
+    from synth.design.problem import DesignProblem
+
+    monkeypatch.setattr(multistart, "hand_start", lambda t: ("generic", pole))
+    starts = active_set.screened_starts(target, DesignProblem(grid, fr),
+                                        np.random.default_rng(0), 2)
     # (before the nudge jf_from_response raised ParameterError on the infinite response)
     assert len(starts) == 3 and all(np.isfinite(score) for _, _, score in starts)
     generic = [zz for label, zz, _ in starts if label == "generic"]
@@ -105,7 +109,9 @@ def test_a_zero_of_y_on_a_design_frequency_is_the_open_circuit_limit(plant):
 
     grid, fr = plant
     target = design_target(parse("s(b1,p(k,b2))"))
-    z = target.z_from(active_set.hand_start(target)[1])
+    from synth.design.parameterisation import hand_start
+
+    z = target.z_from(hand_start(target)[1])
     Y = target.response(z[None, :], fr.omega)[0]
     at = int(np.argmin(np.abs(np.log10(fr.omega) - 1.5)))
     assert np.all(np.isfinite(Y)) and Y[at] == 0.0 and np.all(Y[np.arange(Y.size) != at] != 0.0)
