@@ -33,8 +33,8 @@ GENERAL_LIMIT = 8
 #: Largest number of smaller trees a series-parallel enumeration may keep in memory
 #: (it keeps every tree below the largest size, about 1 kB each).
 STORED_LIMIT = 2_000_000
-#: Largest element count :func:`series_parallel_counts` answers (about 20 s at 30 with
-#: every kind; the count then has 23 digits).
+#: Largest element count :func:`series_parallel_counts` answers (the count then has 23
+#: digits, and the time to count grows quickly with the size).
 COUNT_LIMIT = 30
 
 
@@ -134,7 +134,7 @@ def check_enumerable(f: Filters, *, what: str = "enumerating") -> None:
 
 
 #: Largest element count grouped into certified families when not read from the shipped
-#: artefact (6 elements take about 8 CPU-minutes; each more element several times that).
+#: artefact (6 elements take minutes of CPU; each more element several times that).
 FAMILY_LIMIT = 8
 
 

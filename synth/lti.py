@@ -4,7 +4,7 @@ The plant (:mod:`synth.plant`) produces a :class:`ModelGrid`; the design code
 (:mod:`synth.design`) consumes it and its :class:`FrequencyResponseSet`.  Neither side
 imports the other.
 
-Conventions (see the spec, "Feedback structure and sign convention"):
+Conventions (``docs/problem.md``, "Feedback structure and sign convention"):
 
 * input 0 of every model is the compensator torque T on the steering assembly (N·m,
   positive in the positive-steer sense); inputs 1 and 2 are the vertical road

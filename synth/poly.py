@@ -1,10 +1,13 @@
-"""Small helpers for real polynomials stored as coefficient arrays, highest power first.
+"""Real polynomials as coefficient arrays, highest power first, and the coefficient parser.
 
 These are the conventions of :func:`numpy.polyval`.  Every rational function in this
-package is a pair ``(num, den)`` of such arrays.
+package is a pair ``(num, den)`` of such arrays.  The one parser of coefficient lists
+typed by a user is :func:`parse_coefficients`.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -29,8 +32,34 @@ def trim_leading(p: np.ndarray, atol: float = 0.0) -> np.ndarray:
 
 def degree(p: np.ndarray) -> int:
     """Degree of p (−1 for the zero polynomial)."""
+    p = np.atleast_1d(np.asarray(p, dtype=float))
     nz = np.flatnonzero(p)
     return -1 if nz.size == 0 else p.size - 1 - nz[0]
+
+
+def trailing_zeros(p: np.ndarray) -> int:
+    """Multiplicity of the root s = 0 of a nonzero polynomial (exact zero coefficients)."""
+    nz = np.flatnonzero(p)
+    return int(p.size - 1 - nz[-1])
+
+
+def add(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a + b, leading zeros dropped."""
+    if a.size < b.size:
+        a, b = b, a
+    out = a.astype(float, copy=True)
+    out[a.size - b.size:] += b
+    return trim_leading(out)
+
+
+def multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a · b, leading zeros dropped."""
+    return trim_leading(np.convolve(a, b).astype(float))
+
+
+def derivative(p: np.ndarray) -> np.ndarray:
+    """dp/ds (the derivative of a constant is ``[0.]``)."""
+    return trim_leading(np.polyder(p).astype(float)) if p.size > 1 else np.zeros(1)
 
 
 def strip_common_s(num: np.ndarray, den: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -84,12 +113,41 @@ def cancel_common_roots(num: np.ndarray, den: np.ndarray, rtol: float = 1e-7
 
 
 def parse_coefficients(text: str, name: str = "coefficients") -> np.ndarray:
-    """Parse ``"a_n,...,a_0"`` (comma or space separated) into an array; never evaluates input."""
-    parts = [t for t in text.replace(",", " ").split() if t]
-    if not parts:
-        raise ParameterError(f"{name}: no coefficients given")
-    try:
-        values = [float(t) for t in parts]
-    except ValueError as exc:
-        raise ParameterError(f"{name}: not a number in {text!r} ({exc})") from None
-    return as_coefficients(values, name)
+    """Parse a coefficient list typed by a user, highest power first.
+
+    Items are separated by commas (``"1, -2.5, 3e2"``) or, in a list without commas, by
+    white space (``"1 -2.5 3e2"``).  The text is never evaluated.
+
+    Parameters
+    ----------
+    text : str
+        The list.
+    name : str, optional
+        What the list is (e.g. ``"--num"``), named in error messages.
+
+    Returns
+    -------
+    numpy.ndarray
+        The coefficients as floats, as given (leading zeros kept).
+
+    Raises
+    ------
+    ParameterError
+        For an empty list, an empty item (``"1,,2"``), a non-number or a non-finite value.
+    """
+    if not isinstance(text, str) or not text.strip():
+        raise ParameterError(f"{name}: empty coefficient list (expected e.g. '1,2,3')")
+    items = text.split(",") if "," in text else text.split()
+    values = []
+    for position, item in enumerate(items):
+        item = item.strip()
+        if not item:
+            raise ParameterError(f"{name}: empty item at position {position} in {text!r}")
+        try:
+            value = float(item)
+        except ValueError:
+            raise ParameterError(f"{name}: {item!r} is not a number (in {text!r})") from None
+        if not math.isfinite(value):
+            raise ParameterError(f"{name}: {item!r} is not finite (in {text!r})")
+        values.append(value)
+    return np.array(values, dtype=float)

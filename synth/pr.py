@@ -1,105 +1,14 @@
 """Positive-real (PR) tests for real rational functions.
 
-A real rational function Y(s) = N(s)/D(s) is *positive-real* if it is analytic in the
-open right half-plane (RHP) and Re Y(s) >= 0 there.  Every PR function is the admittance
-(torque / relative angular velocity, N·m·s/rad) of a spring-damper-inerter network and
-vice versa; PR is also the condition on an impedance, because Y is PR iff 1/Y is PR.
-Nothing here depends on the units: coefficients are those of any consistent unit system
-and frequencies are in rad/s.
-
-Public surface
---------------
-* :func:`is_positive_real` -- the general test for any degree, returns a :class:`PRResult`.
-* :func:`biquadratic_pr` -- the spec's theorem for ``(a2 s²+a1 s+a0)/(d2 s²+d1 s+d0)``.
+* :func:`is_positive_real` -- the general test for any degree, exact in structure, with a
+  scale-free margin; returns a :class:`PRResult`.
+* :func:`biquadratic_pr` -- the biquadratic PR test (``docs/problem.md``, "Elements").
 * :func:`min_real_part` -- ``min over ω >= 0 of Re Y(jω)`` and the ω attaining it.
-* :func:`parse_coefficients` -- ``"1,2,3"`` -> ``array([1., 2., 3.])`` for the command line.
+* :func:`parse_coefficients` -- the coefficient parser of :mod:`synth.poly`.
 
-Coefficients are always given **highest power first** (``[1, 2]`` is ``s + 2``), as
-numpy's ``polyval`` expects.
+Coefficients are always given **highest power first** (``[1, 2]`` is ``s + 2``).
 
-The general test (exact structure, documented tolerances)
----------------------------------------------------------
-For Y = N/D with real coefficients, Y is PR iff (after cancelling common factors)
-
-1. the degrees differ by at most one;
-2. D has no root in the open RHP (N neither: a consistency check, implied by the rest);
-3. poles on the imaginary axis, including s = 0 and s = ∞, are simple with real positive
-   residues (zeros likewise, as poles of 1/Y);
-4. Re Y(jω) >= 0 for all real ω where Y is finite.
-
-Condition 4 is decided exactly, not by sampling.  With x = ω² and the even / odd parts
-N(s) = Ne(s²) + s No(s²) (same for D),
-
-    N(jω) D(-jω) = E(x) + j ω F(x),
-    E(x) = Ne(-x) De(-x) + x No(-x) Do(-x),      F(x) = No(-x) De(-x) - Ne(-x) Do(-x),
-
-and Re Y(jω) = E(x)/|D(jω)|², so condition 4 is ``E(x) >= 0 on [0, ∞)``.  The test works
-with the scale-free ratio
-
-    φ(x) = Re Y(jω)/|Y(jω)| = E/√(E² + x F²) = cos arg Y(jω)   ∈ [-1, 1],
-
-which has the sign of E.  Its infimum over (0, ∞) is attained at a stationary point, i.e.
-a root of F·G with G = 2x(E'F - E F') - E F (dφ/dx = F G / (2 P^{3/2}), P = E² + xF²),
-or in the limits x -> 0 and x -> ∞, which follow exactly from the lowest and highest
-terms of N and D.  The real roots of E itself (sign changes at odd multiplicity, touching
-at even multiplicity) and points between them are added as candidates, so a constant φ
-(F ≡ 0 or G ≡ 0) is handled too.  φ is evaluated at every candidate from N and D with
-their imaginary-axis roots divided out (each such factor j(ω - w) contributes exactly
-±90°), so it stays exact next to axis poles and zeros.  Adding candidates can only
-tighten the computed minimum, so the only numerical error is the root location error,
-which enters φ quadratically at a stationary point.  The real
-roots of E are reported in ``details["E_roots"]`` as ``(ω, multiplicity)`` pairs.
-
-Margin
-------
-Every condition is turned into a *slack* in [-1, 1] (positive: holds with room, 0: on
-the boundary, negative: violated), each invariant under positive scaling of N or D and
-under frequency scaling s -> a s, and symmetric under Y -> 1/Y:
-
-* real part: ``min_ω Re Y(jω)/|Y(jω)|`` (the cosine of the largest phase of Y(jω); it is
-  sin of the phase margin to ±90°);
-* finite pole or zero p off the axis: its damping ratio ``-Re p/|p|`` (negative in the RHP);
-* a simple imaginary-axis pole or zero (also at 0 and ∞): 0, lowered to ``Re r/|r|`` for a
-  residue r with negative real part and to ``-|Im r|/|r|`` for a complex residue (the
-  one-sided limits of cos arg Y at the pole);
-* structural violations (degree difference > 1, multiple axis pole or zero): -1.
-
-``margin`` is the minimum slack and the function is declared PR iff
-``margin >= -tolerance``, ``tolerance = rtol`` unless inexact common factors were
-cancelled (see below).  Any function with a pole or zero on the imaginary axis (k/s, b s,
-lossless functions, most physical networks with a spring or inerter path) therefore has
-margin 0: it is PR but on the boundary of the PR set.
-
-Tolerances
-----------
-* ``rtol`` (default :data:`DEFAULT_RTOL` = 1e-9): a slack >= -rtol counts as satisfied.
-  Double precision with balanced coefficients gives slacks within about 1e-14 of 0 on
-  the exact boundary cases of the tests; 1e-9 leaves orders of magnitude of room and is
-  still far below any physical parameter accuracy.
-* ``axis_tol`` (default :data:`DEFAULT_AXIS_TOL` = 1e-12): a root p with
-  |Re p| <= axis_tol·|p| lies on the imaginary axis (and must be simple with a real
-  positive residue).  Roots that are on the axis in exact arithmetic (even/odd
-  polynomials, lossless parts) come out of the eigenvalue solver with |Re p|/|p| of order
-  1e-15; any root off the axis by more is judged by the real-part condition instead.
-* ``root_tol`` (default :data:`DEFAULT_ROOT_TOL` = 1e-6): roots closer than
-  ``root_tol·|root|`` are one multiple root, and numerator/denominator roots that close
-  are cancelled (common factors).  A double root computed in double precision is split by
-  about √eps ≈ 1.5e-8 relative, so 1e-6 groups double roots reliably; distinct roots
-  closer than 1e-6 relative cannot be told from a multiple root.
-* Inexact cancellation: cancelling a zero z against a pole p that differ slightly
-  changes arg Y(jω) by up to about |z - p|/|Re p|; the sum of these over the cancelled
-  pairs (capped at ``root_tol``) is added to ``rtol`` (``details["tolerance"]`` is the
-  tolerance actually used).
-* Ill-posed band: a pole or zero with damping ratio 0 < |ζ| < ~1e-9 is within rounding
-  of the axis; there Re Y/|Y| is only known to about eps/|ζ| and the coefficients are
-  within rounding of functions with very different slacks, so the verdict may go either
-  way (the tests exclude this band: biquadratic boundary cases with ζ >= 1e-8 agree with
-  the theorem; ζ = 0 exactly is handled exactly).
-
-Before root finding, the frequency is scaled by ω0, the geometric mean of the magnitudes of
-all nonzero finite poles and zeros (exact from the coefficients by Vieta's formulas), and
-each polynomial is divided by its largest coefficient; this makes the result independent
-of the units and keeps the root finding well conditioned.
+How it works: ``docs/design_notes.md``, "The positive-real test".
 """
 
 from __future__ import annotations
@@ -111,6 +20,9 @@ from typing import Any, Sequence
 import numpy as np
 
 from synth.errors import ParameterError
+from synth.poly import (
+    add, derivative, multiply, parse_coefficients, trailing_zeros, trim_leading,
+)
 
 __all__ = [
     "DEFAULT_RTOL",
@@ -200,29 +112,6 @@ class _Reduced:
 # ----------------------------------------------------------------------- input parsing
 
 
-def parse_coefficients(text: str, name: str = "coefficients") -> np.ndarray:
-    """Parse ``"a_n,...,a_0"`` (comma-separated reals, highest power first).
-
-    Raises :class:`~synth.errors.ParameterError` naming ``name`` for an empty string,
-    an empty item, a non-number, or a non-finite value.
-    """
-    if not isinstance(text, str) or not text.strip():
-        raise ParameterError(f"{name}: empty coefficient list (expected e.g. '1,2,3')")
-    values = []
-    for position, item in enumerate(text.split(",")):
-        item = item.strip()
-        if not item:
-            raise ParameterError(f"{name}: empty item at position {position} in {text!r}")
-        try:
-            value = float(item)
-        except ValueError:
-            raise ParameterError(f"{name}: {item!r} is not a number (in {text!r})") from None
-        if not math.isfinite(value):
-            raise ParameterError(f"{name}: {item!r} is not finite (in {text!r})")
-        values.append(value)
-    return np.array(values, dtype=float)
-
-
 def _as_coefficients(coefficients: Coefficients, name: str) -> np.ndarray:
     """Validate a coefficient vector: 1-D, nonempty, real, finite; returns float array."""
     arr = np.asarray(coefficients)
@@ -243,18 +132,6 @@ def _as_coefficients(coefficients: Coefficients, name: str) -> np.ndarray:
     if not np.all(np.isfinite(arr)):
         raise ParameterError(f"{name}: coefficients must be finite, got {arr.tolist()}")
     return arr
-
-
-def _strip_leading_zeros(c: np.ndarray) -> np.ndarray:
-    """Drop exactly-zero leading (highest-power) coefficients; the zero poly stays [0]."""
-    nonzero = np.flatnonzero(c)
-    return c[nonzero[0]:] if nonzero.size else np.zeros(1)
-
-
-def _trailing_zeros(c: np.ndarray) -> int:
-    """Multiplicity of the root s = 0 of a nonzero polynomial (exact zero coefficients)."""
-    nonzero = np.flatnonzero(c)
-    return int(c.size - 1 - nonzero[-1])
 
 
 # --------------------------------------------------------------------- preprocessing
@@ -340,15 +217,15 @@ def _poly_from_clusters(lead: float, clusters: list[tuple[complex, int]]) -> np.
 
 def _reduce(num: Coefficients, den: Coefficients, root_tol: float) -> _Reduced | None:
     """Validate, strip, balance and cancel; ``None`` for the zero function Y ≡ 0."""
-    n = _strip_leading_zeros(_as_coefficients(num, "numerator"))
-    d = _strip_leading_zeros(_as_coefficients(den, "denominator"))
+    n = trim_leading(_as_coefficients(num, "numerator"))
+    d = trim_leading(_as_coefficients(den, "denominator"))
     if not np.any(d):
         raise ParameterError("denominator is the zero polynomial")
     if not np.any(n):
         return None
-    k = _trailing_zeros(n) - _trailing_zeros(d)  # Y = s^k · n1/d1
-    n1 = n[: n.size - _trailing_zeros(n)]
-    d1 = d[: d.size - _trailing_zeros(d)]
+    k = trailing_zeros(n) - trailing_zeros(d)  # Y = s^k · n1/d1
+    n1 = n[: n.size - trailing_zeros(n)]
+    d1 = d[: d.size - trailing_zeros(d)]
     omega0 = _balance_frequency(n1, d1)
     n1, d1 = _scale_frequency(n1, omega0), _scale_frequency(d1, omega0)
     cn, cd = float(np.max(np.abs(n1))), float(np.max(np.abs(d1)))
@@ -373,26 +250,7 @@ def _reduce(num: Coefficients, den: Coefficients, root_tol: float) -> _Reduced |
 
 def _trim(p: np.ndarray) -> np.ndarray:
     """Drop exactly-zero leading coefficients (the zero polynomial stays ``[0.]``)."""
-    return _strip_leading_zeros(np.asarray(p, dtype=float))
-
-
-def _padd(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a + b for coefficient arrays, highest power first."""
-    if a.size < b.size:
-        a, b = b, a
-    out = a.astype(float, copy=True)
-    out[a.size - b.size:] += b
-    return _trim(out)
-
-
-def _pmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a · b for coefficient arrays, highest power first."""
-    return _trim(np.convolve(a, b))
-
-
-def _pder(p: np.ndarray) -> np.ndarray:
-    """dp/dx (the derivative of a constant is ``[0.]``)."""
-    return _trim(np.polyder(p)) if p.size > 1 else np.zeros(1)
+    return trim_leading(np.asarray(p, dtype=float))
 
 
 _X = np.array([1.0, 0.0])  # the polynomial x
@@ -411,8 +269,8 @@ def _even_part_polys(num: np.ndarray, den: np.ndarray) -> tuple[np.ndarray, np.n
     """(E, F) with N(jω) D(-jω) = E(ω²) + j ω F(ω²), polynomials in x = ω²."""
     ne, no = _even_odd(num)
     de, do = _even_odd(den)
-    e = _padd(_pmul(ne, de), _pmul(_X, _pmul(no, do)))
-    f = _padd(_pmul(no, de), -_pmul(ne, do))
+    e = add(multiply(ne, de), multiply(_X, multiply(no, do)))
+    f = add(multiply(no, de), -multiply(ne, do))
     return e, f
 
 
@@ -490,8 +348,8 @@ def _phase_candidates(
 ) -> tuple[list[float], list[tuple[float, int]]]:
     """Candidate x = σ² for the minimum of cos arg Y, and the real positive roots of E."""
     e, f = _even_part_polys(num, den)
-    wronskian = _padd(_pmul(_pder(e), f), -_pmul(e, _pder(f)))
-    g = _padd(2.0 * _pmul(_X, wronskian), -_pmul(e, f))
+    wronskian = add(multiply(derivative(e), f), -multiply(e, derivative(f)))
+    g = add(2.0 * multiply(_X, wronskian), -multiply(e, f))
     e_candidates = _positive_roots(e)
     xs = [r.real for p in (f, g) for r in _positive_roots(p)] + [r.real for r in e_candidates]
     e_roots = _real_positive_root_clusters(e_candidates, root_tol)
@@ -687,7 +545,7 @@ def _verdict(red: _Reduced, checks: list[_Check], tolerance: float, omega_min: f
 def biquadratic_pr(
     a2: float, a1: float, a0: float, d2: float, d1: float, d0: float, rtol: float = DEFAULT_RTOL
 ) -> PRResult:
-    """The spec's theorem for Y = (a2 s² + a1 s + a0)/(d2 s² + d1 s + d0).
+    """The biquadratic PR test for Y = (a2 s² + a1 s + a0)/(d2 s² + d1 s + d0).
 
     With all coefficients >= 0 and some d_i > 0, Y is PR iff
     ``a1·d1 >= (√(a0 d2) - √(a2 d0))²``.  The margin is the relative slack
@@ -695,7 +553,7 @@ def biquadratic_pr(
         μ = [a1 d1 - (√(a0 d2) - √(a2 d0))²] / [a1 d1 + (√(a0 d2) + √(a2 d0))²]  ∈ [-1, 1],
 
     invariant under scaling of numerator, denominator and frequency (every term scales
-    like a1 d1); with ω1, ω2, ζ1, ζ2 of the spec it is
+    like a1 d1); with ω1, ω2, ζ1, ζ2 of ``docs/problem.md`` it is
     [4ζ1ζ2ω1ω2 - (ω1-ω2)²]/[4ζ1ζ2ω1ω2 + (ω1+ω2)²].  μ = 0 when both brackets vanish
     (e.g. a constant).  PR iff μ >= -rtol.  A polynomial with all coefficients <= 0 is
     negated first; if exactly one of N, D was negated Y(σ) < 0 for real σ > 0 (not PR).
@@ -808,7 +666,7 @@ def _real_part_candidates(
         out.append((e1[0] / q1[0], math.inf))
     elif e1[0] < 0:
         out.append((-math.inf, math.inf))
-    stationary = _padd(_pmul(_pder(e1), q1), -_pmul(e1, _pder(q1)))
+    stationary = add(multiply(derivative(e1), q1), -multiply(e1, derivative(q1)))
     for r in _positive_roots(stationary):
         qv = np.polyval(q1, r.real)
         if qv != 0:

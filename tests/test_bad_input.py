@@ -111,7 +111,7 @@ def test_an_unexpected_exception_is_one_line_exit_1(monkeypatch, capsys):
     parser = build_parser()
     args = parser.parse_args(["network", "admittance", "s(k,c)"])
     args.handler = boom
-    monkeypatch.setattr("synth.cli.build_parser", lambda: _Fixed(parser, args))
+    monkeypatch.setattr("synth.cli._main.build_parser", lambda: _Fixed(parser, args))
     code, out, err = run(capsys, "network", "admittance", "s(k,c)")
     assert code == 1
     assert "internal error (ZeroDivisionError" in one_line(err) and "--debug" in err

@@ -24,7 +24,7 @@ from synth.errors import SynthError
 from synth.networks import parse, parse_values
 from synth.networks.network import GraphNetwork, SeriesParallelNetwork
 from synth.networks.tree import Element, Parallel, Series
-from synth.pr import parse_coefficients
+from synth.poly import parse_coefficients
 
 def FUZZ(n: int) -> settings:
     """Deterministic (the same examples on every run and in CI), no deadline."""
@@ -163,7 +163,9 @@ def test_coefficient_lists(items, sep):
     except SynthError as exc:
         assert "--num" in str(exc)
         return
-    expected = [float(t) for t in text.split(",")]           # independent: float() itself
+    # the format: comma-separated, or white-space-separated when there is no comma;
+    # the values are float()'s own
+    expected = [float(t) for t in (text.split(",") if "," in text else text.split())]
     assert all(math.isfinite(x) for x in expected)
     assert got.tolist() == expected
 

@@ -1,6 +1,6 @@
 """Tests of :mod:`synth.pr` and ``synth pr-test``.
 
-Known answers, the spec's networks SC-1..SC-4, input errors, and property tests (hypothesis,
+Known answers, the study's networks SC-1..SC-4, input errors, and property tests (hypothesis,
 derandomised, bounded example counts) comparing the general test with the biquadratic
 theorem, with random spring-damper-inerter networks (always PR) and with dense frequency
 sampling as an independent second method.
@@ -162,11 +162,11 @@ def test_min_real_part_known_values():
     assert value == pytest.approx(10.0)
 
 
-# ------------------------------------------------------------- the spec's networks
+# ------------------------------------------------------------ the study's networks
 
 
 def sc_admittances(c=6.944, k=194.14, b=0.1699, c1=10.0, c2=3.33):
-    """SC-1..SC-4 of the spec as (num, den), highest power first."""
+    """SC-1..SC-4 of the study as (num, den), highest power first."""
     return {
         "SC-1": ([c], [1.0]),
         "SC-2": ([k, 0.0], [1.0, k / c, k / b]),
@@ -226,6 +226,18 @@ def test_parse_coefficients_errors(text):
 
 def test_parse_coefficients():
     assert parse_coefficients(" 1, -2.5 ,3e2").tolist() == [1.0, -2.5, 300.0]
+
+
+def test_one_coefficient_parser_for_every_command():
+    """synth.pr re-exports the one parser of synth.poly: pr-test and realize read the same
+    lists (commas, or white space without commas); leading zeros are kept."""
+    import synth.poly
+
+    assert parse_coefficients is synth.poly.parse_coefficients
+    assert parse_coefficients("1 -2.5  3e2").tolist() == [1.0, -2.5, 300.0]
+    assert parse_coefficients("0, 1, 2").tolist() == [0.0, 1.0, 2.0]
+    with pytest.raises(ParameterError):
+        parse_coefficients("1, 2 3")               # with commas, a space is no separator
 
 
 def test_biquadratic_input_handling():
@@ -327,7 +339,7 @@ def test_exact_boundary_is_pr_for_both(w1, z1, z2, k, scale, above):
 @examples(100)
 @given(omegas, omegas, omegas, zetas, magnitudes)
 def test_exact_boundary_from_spec_parameterisation(k, w1, w2, z2, scale):
-    z1 = (w1 - w2) ** 2 / (4.0 * w1 * w2 * z2)  # the spec's form of the theorem
+    z1 = (w1 - w2) ** 2 / (4.0 * w1 * w2 * z2)  # the damping-ratio form (docs/problem.md)
     assume(z1 == 0.0 or z1 >= MIN_ZETA)
     a, d = from_parameters(k, w1, w2, z1, z2, scale)
     assert biquadratic_pr(*a, *d).positive_real

@@ -6,23 +6,15 @@ Public API (all generators stream; nothing larger than needed is kept)::
                   irreducible=True, kinds="kcb", max_per_kind=None, max_reactive=None)
         -> Iterator[Network]          smallest first, each kind-labelled topology once
     count_networks(max_elements, **same) -> dict[int, int]      exact counts by size
-    iter_families(max_elements, **same) -> Iterator[Family]     one per admittance family,
-                                      each yielded as soon as it is complete
+    iter_families(max_elements, **same) -> Iterator[Family]     one per admittance family
     describe(network) -> dict         counts, McMillan degree, admittance, dual, key
     canonical_key(network) -> str     exact canonical identifier (database key)
     family_dimension(network) -> int  generic dimension of the admittance family
-    topologies.ladenheim.ladenheim_catalogue() -> Iterator[Network]   Ladenheim's 108
 
 *Irreducible* networks have no two elements of one kind directly in series or in
-parallel (they would merge into one element).  Series-parallel networks are yielded as
-:class:`~synth.networks.SeriesParallelNetwork` (children in canonical order, elements
-renamed k1, k2, c, … by :func:`synth.networks.tree.relabel`); the others as
-:class:`~synth.networks.GraphNetwork` with terminals 0 and 1.
-
-Networks are identified up to relabelling and reordering of series/parallel parts
-(:mod:`topologies.canonical`; exact up to eight elements).  Admittance families
-(:mod:`topologies.families`) are merged only when certified, so searches never lose a
-candidate; certification is exact rational arithmetic (CPU times, see families.py).
+parallel.  Networks are identified up to relabelling and reordering of series/parallel
+parts (:mod:`topologies.canonical`); admittance families (:mod:`topologies.families`) are
+merged only when certified.
 
 Example::
 

@@ -1,64 +1,29 @@
 """The shipped admittance families of ≤ 6 elements (a computed, versioned artefact).
 
-Grouping the 2,753 irreducible series-parallel networks of ≤ 6 elements into certified
-families (:func:`topologies.families.iter_families_of`) takes minutes of CPU; a search
-needs it before it can start.  The result is therefore computed once and shipped as
-``topologies/data/families_sp6.json.gz`` (gzip-compressed JSON, 47 KiB):
+``topologies/data/families_sp6.json.gz`` holds the certified grouping of the 2,753
+irreducible series-parallel networks of ≤ 6 elements, keyed by :func:`grouping_version`
+(a hash of every ``topologies/*.py`` except this loader).  :func:`stored_families` serves
+the requests it covers (default filters, ≤ 6 elements) and returns None otherwise.
+Layout, why the restriction to ≤ n elements is exact, and the known gap:
+``docs/design_notes.md``, "The families artefact".  Regenerate after changing anything
+the version covers (minutes of CPU)::
 
-* ``version`` — :func:`grouping_version`, a hash of the enumerator's and the grouping's
-  sources (every ``topologies/*.py`` except this loader: the budgets and seeds are
-  constants in them), so a changed enumerator never reuses a stale artefact;
-* ``networks`` — every network's text in enumeration order, with its signature index
-  and whether it has a rational inverse (``mergeable``; null when it is alone in its
-  signature and none was sought);
-* ``families`` — in the order :func:`~topologies.iter_families` yields them: key,
-  representative text, member texts, McMillan degree, element count, signature index.
-
-:func:`stored_families` serves a request it covers — the default filters (irreducible,
-series-parallel, all kinds, no per-kind or reactive limit, ``min_elements`` 1) with
-``max_elements`` ≤ 6 — and returns None otherwise (the caller then computes).  The
-loaded families are the same :class:`~topologies.families.Family` objects, in the same
-order, as a fresh computation: the representatives and members are the networks
-:func:`~topologies.iter_networks` streams (checked text by text against the artefact,
-so a changed enumeration falls back to computing), and a request for ≤ n < 6 elements
-is the ≤ 6 grouping restricted to networks of ≤ n elements.  That restriction is exact:
-a network joins the first family of its signature whose (earlier, hence not larger)
-representative certifies both inclusions, a decision about that pair alone; the order
-is replayed from the signatures and ``mergeable`` flags by the streaming rule of
-:func:`~topologies.families.iter_families_of`.  Both are checked by the tests (≤ 5
-against a fresh grouping; a seeded sample of 6-element signature buckets recomputed).
-
-Contents (version ``eb37a3dfefb20cca``): 2,274 families of the 2,753 networks; by element
-count of the representative 1: 3, 2: 6, 3: 14, 4: 60, 5: 301, 6: 1,890 (≤ 5: 384, as
-before the work budgets).  Computing it afresh took 481.5 s CPU (8 min 4 s user for the
-whole command, 28 min wall at load 6–11, 2-core machine); reading it through
-``iter_families(6)`` takes 0.09 s CPU.  Known gap: sympy's heuristic gcd in the final
-reduction of a back-substituted value (:func:`topologies.families._reduced`, when exact
-division does not apply) is bounded only through ``MAX_CLEARED_TERMS``, not by the
-operation budget.  In an instrumented run (before the exact-division shortcut) four
-6-element networks took 11–41 s CPU each to find or fail to find an inverse; the one
-stack sampled, p(b1,s(k,p(c1,s(b2,p(c2,b3))))), was in that gcd after 40 s.
-
-Regenerate (after changing anything the version covers; about 8 min CPU)::
-
-    python -m topologies.artefact --write
-
-(``python -m topologies.families --write-artefact`` does the same.)
+    python -m synth.cli._artefact --write
 """
 
 from __future__ import annotations
 
-import argparse
+import ast
 import gzip
 import hashlib
 import json
-import sys
 import time
 from functools import lru_cache
 from pathlib import Path
 
 from synth.errors import SynthError
 from synth.networks.network import Network
+from topologies.enumeration import _Replay, iter_networks
 from topologies.families import Family, iter_families_of
 from topologies.filters import Filters
 
@@ -75,17 +40,48 @@ class ArtefactError(SynthError):
 
 
 def grouping_version() -> str:
-    """Hash of every ``topologies/*.py`` source except this loader (hex, 16 digits).
+    """Hash of the enumerator's and the grouping's code (hex, 16 digits).
 
-    Any change to the enumerator, the grouping or their constants changes it; editing
-    only this loader does not (it cannot change which families exist).
+    The code is every top-level function, class and constant of ``topologies/*.py``
+    except this loader, compared as code: docstrings, comments, imports and
+    ``__main__`` blocks are left out and the order of the units does not matter, so
+    editing documentation or moving code between modules keeps the artefact, while any
+    change to the enumerator, the grouping or their constants replaces it.  (The text
+    is :func:`ast.unparse`'s; a Python whose output differs sees the artefact as stale
+    and recomputes the families, never reads wrong ones.)
     """
     here = Path(__file__).resolve()
-    digest = hashlib.sha256()
+    units = []
     for path in sorted(here.parent.glob("*.py")):
         if path.name != here.name:
-            digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+            units.extend(_code_units(path.read_text(encoding="utf-8")))
+    digest = hashlib.sha256()
+    for unit in sorted(units):
+        digest.update(unit.encode() + b"\0")
     return digest.hexdigest()[:16]
+
+
+def _code_units(source: str) -> list[str]:
+    """The top-level statements of a module that are code, as text without docstrings."""
+    tree = ast.parse(source)
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if (isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef))
+                and body and isinstance(body[0], ast.Expr)
+                and isinstance(body[0].value, ast.Constant)
+                and isinstance(body[0].value.value, str)):
+            node.body = body[1:] or [ast.Pass()]
+    units = []
+    for node in tree.body:
+        if isinstance(node, (ast.Import, ast.ImportFrom)):
+            continue
+        if isinstance(node, ast.If) and "__name__" in ast.unparse(node.test):
+            continue
+        if isinstance(node, ast.Assign) and any(
+                isinstance(t, ast.Name) and t.id == "__all__" for t in node.targets):
+            continue
+        units.append(ast.unparse(node))
+    return units
 
 
 def covers(filters: Filters) -> bool:
@@ -125,7 +121,6 @@ def stored_families(filters: Filters, networks=None, path: Path = ARTEFACT_PATH)
     if doc is None or doc["max_elements"] < filters.max_elements:
         return None
     if networks is None:
-        from topologies.api import iter_networks
         networks = iter_networks(filters.max_elements)
     return _families(doc, list(networks), filters.max_elements)
 
@@ -184,12 +179,10 @@ def _streaming_order(kept: list, entries: list, count: int) -> list:
 
 def build_document(max_elements: int = ARTEFACT_MAX_ELEMENTS) -> dict:
     """Compute the ≤ ``max_elements`` families afresh and lay them out as the artefact."""
-    from topologies.api import _Replay
     record: list = []
     cpu0 = time.process_time()
     families = list(iter_families_of(_Replay(max_elements, {}), record))
     cpu = time.process_time() - cpu0
-    from topologies.api import iter_networks
     networks = list(iter_networks(max_elements))
     sig_ids: dict[tuple, int] = {}
     for sig, _ in record:
@@ -225,22 +218,3 @@ def write(path: Path = ARTEFACT_PATH, max_elements: int = ARTEFACT_MAX_ELEMENTS)
     return {"path": str(path), "bytes": path.stat().st_size, "cpu_s": doc["cpu_s"],
             "families": len(doc["families"]), "networks": len(doc["networks"]),
             "families_by_element_count": dict(sorted(by_size.items()))}
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m topologies.artefact",
-                                     description="(Re)compute the shipped ≤ 6 families artefact.")
-    parser.add_argument("--write", action="store_true", help="compute and write the artefact")
-    parser.add_argument("--path", type=Path, default=ARTEFACT_PATH)
-    args = parser.parse_args(argv)
-    if not args.write:
-        doc = _document(args.path, grouping_version())
-        print(json.dumps({"path": str(args.path), "current": doc is not None,
-                          "version": grouping_version()}))
-        return 0
-    print(json.dumps(write(args.path)))
-    return 0
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

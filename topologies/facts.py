@@ -34,7 +34,18 @@ def as_series_parallel(network: Network) -> SeriesParallelNetwork | None:
 
 
 def canonical_key(network: Network) -> str:
-    """Exact canonical identifier of the kind-labelled topology (see module docstring)."""
+    """Exact canonical identifier of the kind-labelled topology (see module docstring).
+
+    Parameters
+    ----------
+    network : Network
+        Any network; element names are ignored.
+
+    Returns
+    -------
+    str
+        ``"sp:…"`` for series-parallel networks, ``"g:…"`` otherwise.
+    """
     sp = as_series_parallel(network)
     if sp is not None:
         return "sp:" + sp.topology_string()
@@ -42,7 +53,18 @@ def canonical_key(network: Network) -> str:
 
 
 def mcmillan_degree(network: Network) -> int:
-    """Generic McMillan degree: max degree in s of the coprime symbolic numerator/denominator."""
+    """Generic McMillan degree: max degree in s of the coprime symbolic numerator/denominator.
+
+    Parameters
+    ----------
+    network : Network
+        Any network.
+
+    Returns
+    -------
+    int
+        The degree for generic (positive) element values.
+    """
     _, num, den = ring_admittance(network)
     return max(max(by_power(num)), max(by_power(den)))
 
@@ -74,6 +96,17 @@ def describe(network: Network) -> dict:
 
     Example: ``describe(parse("s(c1,p(c2,k,b))"))["admittance"]["den"]`` is
     ``["b", "c1 + c2", "k"]`` (highest power of s first).
+
+    Parameters
+    ----------
+    network : Network
+        Any network.
+
+    Returns
+    -------
+    dict
+        Network text, canonical key, element counts, McMillan degree, symbolic admittance
+        (coefficients highest power first) and dual.
     """
     _, num, den = ring_admittance(network)
     n_by, d_by = by_power(num), by_power(den)

@@ -1,79 +1,12 @@
 """Admittance families: networks that realise the same set of admittances.
 
-The *family* of a network is the set of admittances it realises over all positive
-element values: the image of its coefficient map x ↦ (normalised numerator and
-denominator coefficients).  Two networks belong to one family when the images coincide;
-a search then needs to optimise only one of them.
-
-How equivalence is decided
---------------------------
-1. **Necessary invariants (exact)** — the *signature*: which powers of s have a non-zero
-   coefficient in the coprime numerator and denominator, and the generic dimension of
-   the family (rank of the Jacobian of the coefficient-ratio map at a seeded random
-   rational point, computed exactly).  Different supports or dimensions mean different
-   families, so only networks with equal signatures are compared.  (An unlucky random
-   point can only *under*-estimate the rank, which splits a family, never merges two.)
-2. **Sufficient certificate (exact)** — B's family lies inside A's if an explicit
-   reparameterisation x = x(y) maps B's positive values onto A's values with
-   φ_A(x(y)) ≡ φ_B(y).  It is x(y) = ψ_A(φ_B(y)) for a rational inverse ψ_A of A's
-   map (on the rows and elements attaining the rank), computed once per network by
-   successive linear elimination on the multilinear coefficient equations, monomial
-   factors divided out (element values are positive), with ``sympy.solve`` under a
-   short time limit as a fallback.  It is accepted only if every x_i(y) is a rational
-   function whose numerator and denominator have coefficients of one sign (so it is
-   positive for every positive y), and the identity is verified by exact cancellation:
-   all of this is arithmetic in sympy's sparse rational function fields Q(t, x) and
-   Q(y) (canonical coprime forms), not expression trees.  Two networks are merged only
-   when both inclusions are certified.
-3. **Exact point test (never merges)** — before the symbolic check, x0 = ψ_A(φ_B(y0))
-   is evaluated in exact rationals at one seeded rational point y0 > 0; if some x0_i ≤ 0
-   or φ_A(x0) ≠ φ_B(y0), the identity cannot hold and the symbolic check is skipped.
-   (It replaces the old least-squares screen ``_fits``, kept as a diagnostic: it is cheaper
-   and, being a necessary condition, never skips a certificate that would succeed.)
-
-Grouping (streamed, :func:`iter_families_of`): networks are taken smallest first; each
-joins the first family of its signature bucket whose representative certifies both
-inclusions, else founds a new one (so the representative is the smallest,
-first-enumerated member).  A first pass records where each signature's last network
-is; a family is yielded as soon as it is certainly complete — at once for a network
-alone in its signature or without a rational inverse (it can neither join nor be
-joined: both inclusions need the outer network's inverse), else when the last network
-of its signature has been placed.  The result equals the exhaustive
-:func:`group_families` (checked in the tests), in order of completion.
-
-Versus the previous implementation (sympy expression trees): at ≤ 3 elements the same
-23 families; at ≤ 4 every one of its 95 families' merges is kept and 12 more are
-certified (83 families) — its elimination stopped at the spurious branch x = 0 of
-equations x·(…) = 0, which the monomial division removes.
-
-Cost and budgets (deterministic: counted in operations, never in seconds, so the
-families do not depend on the machine or its load).  Almost every network shares its
-signature with another (2,736 of 2,753 at ≤ 6), so a rational inverse is sought for
-nearly all of them, and a failing search used to dominate: one 6-element elimination
-computed 6.9 million term products (8–78 s) before giving up.  Now
-
-* one network's elimination may compute at most ``ELIMINATION_PRODUCTS`` term
-  products (len(A)·len(B) summed over its polynomial products, charged before each
-  product) in at most ``ELIMINATION_STEPS`` steps; at ≤ 5 elements the largest
-  elimination (successful or not) uses under 8,000, far below the budget, so the ≤ 5
-  families are exactly those of the unbounded search (384, checked in the tests);
-* a back-substitution whose cleared numerator and denominator exceed
-  ``MAX_CLEARED_TERMS`` terms is given up;
-* the final reduction of each back-substituted value first tries exact division
-  (monomial and integer contents split off) before sympy's heuristic gcd, which took
-  3 s to find that an 83-term numerator divided its denominator;
-* all arithmetic is over Z (sympy's rational coefficients cost about 4× more).
-
-Measured CPU times and the families by element count of the ≤ 6 grouping are in
-:mod:`topologies.artefact`, which ships that grouping precomputed.
-
-Where it is only sufficient: families that coincide only through a reparameterisation
-involving radicals, one that is positive but not manifestly so, or a non-injective one
-that sympy cannot solve are *not* merged, so a search may optimise two members of one
-family (wasted work, never a lost candidate); so are pairs whose certificate needs more
-than the budgets above.  When a network's family has dimension below its element
-count, the surplus elements are fixed at 1 before solving (still a valid certificate,
-but it may miss some inclusions).
+The *family* of a network is the set of admittances it realises over all positive element
+values.  Two networks are merged into one family only when both inclusions are certified
+by an explicit positive rational reparameterisation, checked in exact arithmetic; merging
+is therefore sufficient, never lossy (a search may optimise two members of one family,
+but never misses a candidate).  The work budgets are counted in operations, not seconds,
+so the families do not depend on the machine.  How equivalence is decided, the budgets
+and where the method is only sufficient: ``docs/design_notes.md``, "Admittance families".
 
 Example::
 
@@ -102,25 +35,23 @@ from topologies.facts import canonical_key
 #: Seed of the random rational point used for generic ranks and of the numeric screen.
 RANK_SEED = 20061
 #: Seconds allowed to one symbolic solve (fallback after linear elimination fails); a
-#: solve that takes longer certifies nothing.  (At ≤ 4 elements none of the 15 fallbacks
-#: certified anything: those maps are not birational, e.g. swappable sub-networks.)
+#: solve that takes longer certifies nothing.
 SOLVE_TIMEOUT_S = 0.5
-#: Whether to try ``sympy.solve`` when linear elimination finds no inverse.  Off: at ≤ 4
-#: elements it ran for 23 networks and returned only degenerate (zero) solutions, never a
-#: certificate, while costing most of the grouping time.  Turning it on can only add
-#: certified merges, but makes them depend on machine load (its limit is wall-clock).
+#: Whether to try ``sympy.solve`` when linear elimination finds no inverse.  Off: it found
+#: no certificate at ≤ 4 elements, and its limit is wall-clock, so turning it on would make
+#: the families depend on machine load.
 SOLVE_FALLBACK = False
 #: Most elimination steps tried (with backtracking) before falling back to sympy.solve.
 ELIMINATION_STEPS = 30
 #: Most term products (len(A)·len(B) summed over the polynomial products) one network's
-#: elimination may compute (about 1 µs each); None: unbounded.
+#: elimination may compute; None: unbounded.
 ELIMINATION_PRODUCTS: int | None = 100_000
 #: Counters of the certification work done (for benchmarks and tests).
 STATS = {"solve_fallbacks": 0, "solve_inverses": 0, "too_large": 0, "work_exhausted": 0}
 #: Largest back-substitution (terms of the cleared numerator plus denominator) reduced
 #: exactly; larger steps are given up (see :func:`_ratio_at`).  At ≤ 5 elements the largest
 #: step that certifies anything has far fewer terms (checked by the family counts in the
-#: tests); at 6 elements a few steps reach 300–700 terms and took 4–30 s each.
+#: tests).
 MAX_CLEARED_TERMS: int | None = 400
 
 
@@ -130,7 +61,21 @@ class _TooLarge(Exception):
 
 @dataclass
 class Family:
-    """One admittance family: the smallest member represents it."""
+    """One admittance family: the smallest member represents it.
+
+    Parameters
+    ----------
+    representative : Network
+        The first-enumerated (smallest) member.
+    members : list of Network
+        Every member, the representative first.
+    key : str
+        The representative's canonical key.
+    mcmillan_degree : int
+        Generic McMillan degree of the family's admittances.
+    signature : tuple
+        The exact invariants compared before certification (coefficient supports, rank).
+    """
 
     representative: Network
     members: list[Network] = field(default_factory=list)
@@ -487,9 +432,8 @@ def _ratio_at(num, den, values: dict[int, object], K):
 
     cn, cd = cleared(num), cleared(den)
     if MAX_CLEARED_TERMS is not None and len(cn) + len(cd) > MAX_CLEARED_TERMS:
-        # The reduction K(cn)/K(cd) is a multivariate gcd whose cost explodes with size
-        # (≥ 4 s at ~700 terms); give this step up instead: no certificate, never a
-        # wrong merge.
+        # The reduction K(cn)/K(cd) is a multivariate gcd whose cost explodes with size;
+        # give this step up instead: no certificate, never a wrong merge.
         raise _TooLarge()
     return _reduced(cn, cd, K)
 
@@ -497,9 +441,7 @@ def _ratio_at(num, den, values: dict[int, object], K):
 def _reduced(cn, cd, K):
     """K(cn) / K(cd), trying exact division before the gcd.
 
-    sympy's heuristic gcd is slow on these multivariate polynomials (3 s for an
-    83-term numerator that divides its 98-term denominator up to a constant, at six
-    elements), while the back-substitutions often leave one part a multiple of the
+    sympy's heuristic gcd is slow on these multivariate polynomials, while the back-substitutions often leave one part a multiple of the
     other.  With monomial factors and integer contents split off, a division with zero
     remainder proves it, and what is left is a gcd with a single term (immediate).
     Same field element as the plain quotient (checked in the tests).
@@ -840,12 +782,33 @@ def family_dimension(network: Network) -> int:
     count is a proof of full rank (a non-zero minor); a smaller value is the generic rank
     unless the point is unlucky (then it can only be too small).  Equal to the element
     count exactly when every element value matters independently.
+
+    Parameters
+    ----------
+    network : Network
+        Any network.
+
+    Returns
+    -------
+    int
+        The dimension, at most the element count.
     """
     return _Map(network).rank
 
 
 def same_family(a: Network, b: Network) -> bool:
-    """Whether ``a`` and ``b`` are certified to realise the same admittance family."""
+    """Whether ``a`` and ``b`` are certified to realise the same admittance family.
+
+    Parameters
+    ----------
+    a, b : Network
+        The two networks.
+
+    Returns
+    -------
+    bool
+        True only if both inclusions are certified (False may mean "not proven").
+    """
     ma, mb = _Map(a), _Map(b)
     return embeds(ma, mb) and embeds(mb, ma)
 
@@ -941,11 +904,3 @@ def iter_families_of(networks: Iterable[Network], record: list | None = None) ->
 
 
 __all__ = ["Family", "same_family", "family_dimension", "group_families", "iter_families_of"]
-
-
-if __name__ == "__main__":  # pragma: no cover
-    import sys
-    from topologies.artefact import main
-    if sys.argv[1:] != ["--write-artefact"]:
-        sys.exit("usage: python -m topologies.families --write-artefact")
-    sys.exit(main(["--write"]))

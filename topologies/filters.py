@@ -24,7 +24,23 @@ KIND_ORDER = "kcb"
 
 @dataclass(frozen=True)
 class Filters:
-    """Validated enumeration filters; counts are (n_k, n_c, n_b) vectors."""
+    """Validated enumeration filters; counts are (n_k, n_c, n_b) vectors.
+
+    Build with :meth:`make`, which checks the user's arguments.
+
+    Parameters
+    ----------
+    max_elements, min_elements : int
+        Element-count range.
+    kinds : str
+        Allowed kind letters, in ``KIND_ORDER`` order.
+    caps : tuple of int
+        Per-kind maxima (n_k, n_c, n_b); 0 for a kind not allowed.
+    max_reactive : int
+        Most springs plus inerters.
+    series_parallel_only, irreducible : bool
+        As in :func:`topologies.iter_networks`.
+    """
 
     max_elements: int
     min_elements: int
@@ -39,7 +55,29 @@ class Filters:
              irreducible: bool = True, kinds: str = "kcb",
              max_per_kind: Mapping[str, int] | None = None,
              max_reactive: int | None = None) -> "Filters":
-        """Check the user's arguments and build the filter (raises ParameterError)."""
+        """Check the user's arguments and build the filter (raises ParameterError).
+
+        Parameters
+        ----------
+        max_elements : int
+            Largest element count (≥ 1).
+        min_elements : int, optional
+            Smallest element count (≥ 1).
+        series_parallel_only : bool, optional
+            Only series-parallel networks; False adds bridges and other graphs.
+        irreducible : bool, optional
+            Leave out networks with two elements of one kind directly in series or parallel.
+        kinds : str, optional
+            Allowed element kinds, letters of ``"kcb"`` (spring, damper, inerter).
+        max_per_kind : mapping of str to int, optional
+            Most elements of a kind, e.g. ``{"c": 2}``.
+        max_reactive : int, optional
+            Most reactive elements (springs plus inerters).
+
+        Returns
+        -------
+        Filters
+        """
         if isinstance(max_elements, bool) or not isinstance(max_elements, int) or max_elements < 1:
             raise ParameterError(f"max_elements must be a positive integer, got {max_elements!r}")
         if isinstance(min_elements, bool) or not isinstance(min_elements, int) or min_elements < 1:

@@ -7,12 +7,5 @@ Modules: :mod:`~synth.calibration.parameter_set` (the parameter file, provenance
 :mod:`~synth.calibration.calibrate` (the fit), :mod:`~synth.calibration.report`,
 :mod:`~synth.calibration.artefact` (the shipped grid), :mod:`~synth.calibration.plots`.
 
-``register_cli(plant_subparsers)`` adds ``calibrate`` and ``plot`` under ``synth plant``.
+The commands ``synth plant calibrate`` and ``synth plant plot``: :mod:`synth.cli.plant_calibration`.
 """
-
-
-def register_cli(plant_subparsers) -> None:
-    """Add ``synth plant calibrate`` and ``synth plant plot`` (see :mod:`synth.calibration.cli`)."""
-    from synth.calibration.cli import register_cli as _register
-
-    _register(plant_subparsers)

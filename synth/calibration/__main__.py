@@ -2,6 +2,6 @@
 
 import sys
 
-from synth.calibration.cli import main
+from synth.cli.plant_calibration import main
 
 sys.exit(main())

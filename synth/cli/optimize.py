@@ -7,6 +7,8 @@ import argparse
 from synth.cli import add_json_flag
 from synth.design.criteria import GAMMA, ROADS, normalise_criterion
 from synth.design.plant_source import add_plant_argument, load_plant
+from synth.design.sqp import optimize_network
+from synth.design.tables import format_markdown, study_tables
 from synth.errors import ParameterError
 from synth.networks import parse_values
 
@@ -18,8 +20,8 @@ examples:
   synth optimize --table --plant synthetic        # Tables 3 and 4 for SC-1..SC-5
 
 NETWORK is SC-1..SC-5 or a network string (s = series, p = parallel; k spring N·m/rad,
-c damper N·m·s/rad, b inerter kg·m²).  SQP starts from the hand design (the study's where
-the spec gives one) and --random spread random starts (seeded); every start's outcome is
+c damper N·m·s/rad, b inerter kg·m²).  SQP starts from the hand design (the study's,
+where it gives one) and --random spread random starts (seeded); every start's outcome is
 reported.  Passivity: positive element values (SC-1..4), the PR biquadratic condition
 (SC-5).  The stability rule is enforced at every trim: (a) Re <= -0.001 1/s for every
 mode with |Im| > 1 rad/s, (b) slow modes no more unstable than with the nominal damper,
@@ -64,7 +66,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def optimize_command(args: argparse.Namespace):
     if args.table:
-        from synth.design.tables import format_markdown, study_tables
         grid, fr = load_plant(args.plant)
         rows = study_tables(grid, fr, n_random=args.random, seed=args.seed,
                             max_iter=args.max_iter)
@@ -75,7 +76,6 @@ def optimize_command(args: argparse.Namespace):
     if args.method == "convex":
         return _convex(args, criterion)
     starts = [parse_values(s) for s in args.start] if args.start else None
-    from synth.design.sqp import optimize_network
     grid, fr = load_plant(args.plant)
     result = optimize_network(args.network, grid, fr, criterion, starts=starts,
                               n_random=args.random, seed=args.seed, max_iter=args.max_iter,
@@ -108,10 +108,7 @@ def summary_text(result: dict) -> str:
 
 def _convex(args: argparse.Namespace, criterion: str):
     """Dispatch to the convex design (synth.design.convex.optimize_convex, J_f only)."""
-    try:
-        from synth.design.convex import optimize_convex
-    except ImportError as exc:
-        raise ParameterError(f"--method convex is not available in this build ({exc})") from None
+    from synth.design.convex import optimize_convex      # cvxpy: loaded for this method only
     if args.start:
         raise ParameterError("--start is an SQP option; the convex method takes its own starts")
     grid, fr = load_plant(args.plant)

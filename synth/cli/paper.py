@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from synth.cli import add_json_flag
+from synth.cli._paths import writable_dir
 
 EXAMPLES = """\
 examples:
@@ -42,7 +43,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def paper_command(args: argparse.Namespace) -> dict | str:
-    from synth.cli._paths import writable_dir
     from synth.paper import build_paper
 
     writable_dir(args.output, "--output")

@@ -6,7 +6,16 @@ import argparse
 import time
 
 from synth.cli import add_json_flag
+from synth.cli._paths import writable_file
+from synth.cli.plant_calibration import register_cli
+from synth.design.closed_loop import closed_loop_matrices
 from synth.errors import ParameterError
+from synth.lti import PAPER_ROLLS_DEG, PAPER_SPEEDS, ModelGrid
+from synth.networks import parse_values, resolve_network
+from synth.plant import Plant, load_parameters, build_grid
+from synth.plant.engine import _grid_paths
+from synth.plant.export import export_grid
+from synth.plant.whipple import benchmark_report
 
 EXAMPLES = """\
 examples:
@@ -18,14 +27,16 @@ examples:
   synth plant whipple --speeds 0,0.5,1,1.5,2,2.5,3,3.5,4,4.5,5,5.5,6,6.5,7,7.5,8,8.5,9,9.5,10 --json
 
 Conventions: SAE axes (x forward, y right, z down); roll and steer positive to the right;
-speeds in m/s, roll in degrees.  Parameter sets: sl2001 (with the study's MF-MC tyres),
-or a JSON file of the sl2001 layout.  The steering damper is not part of the plant.
+speeds in m/s, roll in degrees.  Parameter sets: gsxr1000 (the shipped calibrated
+machine), sl2001 (Sharp & Limebeer 2001, with the study's MF-MC tyres), or a JSON file of
+the sl2001 layout.  The steering damper is not part of the plant.
 """
 
 
 def _common(parser: argparse.ArgumentParser, trim_point: bool = True) -> None:
     parser.add_argument("--params", default="sl2001", metavar="NAME",
-                        help="parameter set name (synth/data) or JSON path (default sl2001)")
+                        help="parameter set: gsxr1000 (the shipped machine), sl2001, a name in "
+                             "synth/data or a JSON path (default sl2001)")
     parser.add_argument("--tyre", default="mfmc", choices=("mfmc", "linear"),
                         help="tyre model (default mfmc, the study's motorcycle Magic Formula)")
     if trim_point:
@@ -51,7 +62,6 @@ def _floats(text: str | None, default, option: str) -> list[float]:
 
 
 def _grid_axes(args) -> tuple[list[float], list[float]]:
-    from synth.lti import PAPER_ROLLS_DEG, PAPER_SPEEDS
     return (_floats(args.rolls, PAPER_ROLLS_DEG, "--rolls"),
             _floats(args.speeds, PAPER_SPEEDS, "--speeds"))
 
@@ -65,7 +75,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     sub = parser.add_subparsers(dest="plant_command", metavar="ACTION", required=True)
     fmt = argparse.RawDescriptionHelpFormatter
     # calibrate and plot belong to the calibrated machine (synth.calibration).
-    from synth.calibration import register_cli
     register_cli(sub)
 
     trim = sub.add_parser("trim", help="steady-turning trim", epilog=EXAMPLES, formatter_class=fmt,
@@ -115,9 +124,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     whipple.set_defaults(handler=whipple_command)
 
 
+#: ``--params`` names of the shipped calibrated machine and the file that holds it.
+SHIPPED_MACHINE = {"gsxr1000": "gsxr1000_params"}
+
+
+def _parameters(args):
+    """The parameter set ``--params`` names (``gsxr1000``: the shipped calibrated machine)."""
+    return load_parameters(SHIPPED_MACHINE.get(args.params, args.params), tyre=args.tyre)
+
+
 def _plant(args):
-    from synth.plant import Plant, load_parameters
-    return Plant(load_parameters(args.params, tyre=args.tyre))
+    return Plant(_parameters(args))
 
 
 def trim_command(args) -> dict:
@@ -135,10 +152,6 @@ def trim_command(args) -> dict:
 def _compensator(args):
     if not args.network:
         return None
-    try:
-        from synth.networks import parse_values, resolve_network
-    except ImportError as exc:                      # pragma: no cover
-        raise ParameterError(f"networks are not available: {exc}") from None
     network = resolve_network(args.network)
     values = parse_values(args.params_of_network)
     return network.admittance(values)
@@ -146,8 +159,6 @@ def _compensator(args):
 
 def modes_command(args) -> dict:
     # The loop closure belongs to design (one implementation, exact for improper Y).
-    from synth.design.closed_loop import closed_loop_matrices
-    from synth.lti import ModelGrid
 
     plant = _plant(args)
     trim = plant.trim(args.roll, args.speed)
@@ -169,10 +180,7 @@ def modes_command(args) -> dict:
 
 
 def build_command(args) -> dict:
-    from synth.plant import build_grid, load_parameters
-    from synth.plant.engine import _grid_paths
-
-    params = load_parameters(args.params, tyre=args.tyre)
+    params = _parameters(args)
     rolls, speeds = _grid_axes(args)
     start = time.perf_counter()
     grid, _ = build_grid(params, rolls, speeds, workers=args.workers, refresh=args.no_cache)
@@ -183,18 +191,12 @@ def build_command(args) -> dict:
 
 
 def export_command(args) -> dict:
-    from synth.plant import build_grid, load_parameters
-    from synth.cli._paths import writable_file
-    from synth.plant.export import export_grid
-
     writable_file(args.output, "-o/--output")
-    params = load_parameters(args.params, tyre=args.tyre)
+    params = _parameters(args)
     rolls, speeds = _grid_axes(args)
     grid, _ = build_grid(params, rolls, speeds, workers=args.workers)
     return export_grid(grid, args.output)
 
 
 def whipple_command(args) -> dict:
-    from synth.plant.whipple import benchmark_report
-
     return benchmark_report(_floats(args.speeds, (), "--speeds"))

@@ -17,7 +17,8 @@ from typing import Any
 
 from synth.cli import add_json_flag
 from synth.errors import ParameterError
-from synth.pr import DEFAULT_RTOL, is_positive_real, parse_coefficients
+from synth.poly import parse_coefficients
+from synth.pr import DEFAULT_RTOL, is_positive_real
 
 
 def register(subparsers: Any) -> None:

@@ -7,10 +7,14 @@ import json
 from pathlib import Path
 
 from synth.cli import add_json_flag
-from synth.design.plant_source import add_plant_argument
+from synth.cli._paths import writable_file
+from synth.design import evaluate_admittance
+from synth.design.plant_source import add_plant_argument, load_plant
 from synth.errors import ParameterError
+from synth.lti import DESIGN_LOG10_RANGE
 from synth.poly import parse_coefficients
 from synth.realize import ALIASES, METHODS, realize
+from synth.realize.result import response
 
 EXAMPLE = """\
 examples:
@@ -78,7 +82,6 @@ def parse_band(text: str) -> tuple[float, float] | None:
     'LO,HI' → (LO, HI) rad/s.  Raises ParameterError otherwise."""
     key = text.strip().lower()
     if key == "design":
-        from synth.lti import DESIGN_LOG10_RANGE
         return 10.0 ** DESIGN_LOG10_RANGE[0], 10.0 ** DESIGN_LOG10_RANGE[1]
     if key == "auto":
         return None
@@ -93,10 +96,6 @@ def plant_check(result, plant: str | None) -> dict:
     """J_f and stability on the plant of the original target, the reduced target and the
     realised network's own response (the caller's check that the reduction is harmless)."""
     import numpy as np
-
-    from synth.design import evaluate_admittance
-    from synth.design.plant_source import load_plant
-    from synth.realize.result import response
 
     grid, fr = load_plant(plant)
     cases = {"original": (*result.reduction.original, None),
@@ -115,8 +114,6 @@ def plant_check(result, plant: str | None) -> dict:
 
 
 def run(args: argparse.Namespace) -> dict | str:
-    from synth.cli._paths import writable_file
-
     if args.output:
         writable_file(args.output, "-o/--output")
     if args.draw:

@@ -6,10 +6,15 @@ import argparse
 
 import numpy as np
 
+from synth.calibration.parameter_set import parameters_of
 from synth.cli import add_json_flag
+from synth.design import robustness as R
+from synth.design.parameterisation import NOMINAL_DAMPER, design_target
 from synth.design.plant_source import add_plant_argument, load_plant
 from synth.errors import ParameterError
 from synth.networks import parse_values
+from synth.plant.perturb import read, scalar_names, trim_builder
+from synth.plant.synthetic import SyntheticParameters, synthetic_grid
 
 EXAMPLES = """\
 examples:
@@ -64,8 +69,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def robustness_command(args: argparse.Namespace) -> dict:
-    from synth.design import robustness as R
-
     params = parse_values(args.params)
     trim = None
     if args.sensitivity or args.plant_parameters:
@@ -94,7 +97,6 @@ def robustness_command(args: argparse.Namespace) -> dict:
         out["margins"] = R.loop_margins(args.network, params, grid)
     if args.figures:
         from synth.design.figures import write_figures
-        from synth.design.parameterisation import NOMINAL_DAMPER, design_target
         target = design_target(args.network)
         designs = {target.label: target.admittance(target.z_from(params)),
                    f"damper {NOMINAL_DAMPER}": (np.array([NOMINAL_DAMPER]), np.array([1.0]))}
@@ -108,12 +110,9 @@ def _plant_builder(plant: str | None, trim: tuple[float, float], names: list[str
     if plant in ("synthetic", "synthetic:small"):
         from dataclasses import asdict
 
-        from synth.plant.synthetic import SyntheticParameters, synthetic_grid
         base = asdict(SyntheticParameters())
         build = lambda p: synthetic_grid((roll,), (speed,), SyntheticParameters(**p))  # noqa: E731
     elif plant is None:
-        from synth.calibration.parameter_set import parameters_of
-        from synth.plant.perturb import read, scalar_names, trim_builder
         params = parameters_of()
         known = scalar_names(params)
         base = {n: read(params, n) for n in names if n in known}

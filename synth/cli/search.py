@@ -8,9 +8,13 @@ import sys
 from typing import Any
 
 from synth.cli import add_json_flag
+from synth.cli._paths import writable_dir
 from synth.design.plant_source import add_plant_argument, load_plant
 from synth.errors import SynthError
 from synth.search.methods import METHODS
+from synth.search.report import build_report, report_text
+from synth.search import runner
+from synth.search.runner import SearchSpec
 
 EXAMPLES = """\
 examples:
@@ -130,8 +134,6 @@ def _add_report_options(p: argparse.ArgumentParser) -> None:
 
 
 def search_command(args: argparse.Namespace) -> dict[str, Any]:
-    from synth.search.runner import SearchSpec, run_search
-
     if args.max_elements is None:
         raise SynthError("--max-elements is required (or use 'synth search report')")
     spec = SearchSpec(
@@ -142,7 +144,7 @@ def search_command(args: argparse.Namespace) -> dict[str, Any]:
         references=args.references, optimizer=args.optimizer, order_curve=args.order_curve,
         parent_starts=args.parent_starts)
     grid, fr = load_plant(args.plant)
-    summary = run_search(spec, grid, args.store, fr=fr, engine=args.engine, jobs=args.jobs,
+    summary = runner.run_search(spec, grid, args.store, fr=fr, engine=args.engine, jobs=args.jobs,
                          scheduler=args.scheduler, progress=args.progress)
     if summary.interrupted:
         _print(summary.to_dict() if args.json else summary.text(), args.json)
@@ -151,9 +153,6 @@ def search_command(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def report_command(args: argparse.Namespace) -> dict[str, Any] | str:
-    from synth.cli._paths import writable_dir
-    from synth.search.report import build_report, report_text
-
     if args.out is not None:
         writable_dir(args.out, "--out")
     report = build_report(args.store, top=args.top, plant_version=args.plant_version,

@@ -8,8 +8,14 @@ import os
 import sys
 
 from synth.cli import add_json_flag
+from synth.cli._paths import writable_file
+from synth.enumeration import GENERAL_LIMIT, check_enumerable, check_families, series_parallel_counts
 from synth.errors import ParameterError
 from synth.networks import parse_values, resolve_network
+from topologies import api as topologies
+from topologies.facts import describe, network_text
+from topologies.filters import Filters
+from topologies.general import count_general
 
 EXAMPLES = """\
 examples:
@@ -89,13 +95,6 @@ def _filters(args: argparse.Namespace) -> dict:
 
 def enumerate_command(args: argparse.Namespace):
     # topologies.api, not topologies: see the note in topologies/api.py
-    from topologies import api as topologies
-    from topologies.facts import describe, network_text
-
-    from synth.enumeration import (GENERAL_LIMIT, check_enumerable, check_families,
-                                   series_parallel_counts)
-    from topologies.filters import Filters
-    from topologies.general import count_general
 
     filters = _filters(args)
     f = Filters.make(args.max_elements, **filters)
@@ -148,7 +147,6 @@ def _family_record(fam, network_text) -> dict:
 
 
 def draw_command(args: argparse.Namespace) -> dict:
-    from synth.cli._paths import writable_file
     from synth.draw import draw_network
 
     writable_file(args.output, "-o/--output")

@@ -3,20 +3,20 @@
 A :class:`Parameterisation` maps an unconstrained-looking vector ``z`` to an admittance.
 Networks use logarithms of element values, so every iterate is a passive network
 (SC-1…SC-4: element values > 0 is passivity); SC-5 uses non-negative coefficients and adds
-the PR condition of the spec's theorem as an inequality.
+the biquadratic PR condition (``docs/problem.md``, "Elements") as an inequality.
 
 * :class:`NetworkParameterisation`: ``z = log(values)``, values in
   ``network.element_names`` order (k in N·m/rad, c in N·m·s/rad, b in kg·m²).
 * :class:`BiquadraticParameterisation` (SC-5): square roots of the scaled coefficients of
   ``Y = (a2 s² + a1 s + a0)/(d2 s² + d1 s + d0)``, each in [0, SC5_U_MAX], constrained by
-  the spec's PR theorem ``a1 d1 ≥ (√(a0 d2) − √(a2 d0))²``.  Zero is a bound, not a
+  the biquadratic PR test ``a1 d1 ≥ (√(a0 d2) − √(a2 d0))²``.  Zero is a bound, not a
   limit, so the closure of the PR biquadratic set is covered: the degenerate ones
   (d0 = 0, a2 = 0, a0 = 0, d2 = 0: SC-2, SC-3, p(k,s(c,b)), a parallel inerter …) are
   points of it.  Natural parameters (k, ω1, ω2, ζ1, ζ2) are accepted and reported where
   they exist.
 
 ``design_target("SC-2")`` / ``design_target("s(k,c,b)")`` / ``design_target("SC-5")``
-returns the right one.  Hand starts (the study's published hand designs where the spec
+returns the right one.  Hand starts (the study's published hand designs where the study
 gives them; otherwise our own documented starts) come with :func:`hand_start`.
 """
 
@@ -32,7 +32,7 @@ from synth.errors import ParameterError
 from synth.networks import HAND_DESIGNS, NAMED_NETWORKS, Biquadratic, Network, resolve_network
 from synth.networks.named import _normalise_name, sc2_from_natural
 
-#: The spec's nominal steering damper (N·m·s/rad).
+#: The study's nominal steering damper (N·m·s/rad).
 NOMINAL_DAMPER = 6.944
 #: Frequency (rad/s) at which generic and random starts are scaled to |Y| = NOMINAL_DAMPER
 #: (the study's cusp B of the straight-running Nyquist plot).
@@ -155,7 +155,7 @@ class BiquadraticParameterisation(Parameterisation):
     Every coefficient is ≥ 0 by construction and may be exactly 0 (a bound), so the
     degenerate biquadratics — d0 = 0 (a pole at the origin: a spring in parallel), a2 = 0,
     a0 = 0 (SC-2, SC-3 types), d2 = 0 (an inerter in parallel: improper) — are points of the
-    set, not limits.  The PR condition of the spec's theorem is, with √(a_i d_j) = p_i q_j,
+    set, not limits.  The biquadratic PR condition is, with √(a_i d_j) = p_i q_j,
 
         p1² q1² − (p0 q2 − p2 q0)² ≥ 0     (divided by (Σ q²)² to make it scale free).
 
@@ -312,8 +312,8 @@ def _label_of(network: Network) -> str:
 def hand_start(target: Parameterisation) -> tuple[str, dict[str, float]]:
     """(label, params) of the hand start of a target.
 
-    SC-1: the nominal damper 6.944 N·m·s/rad (spec).  SC-3, SC-4: the study's published hand
-    designs (spec).  SC-2: *our* start (the spec publishes none): ωn = 33.8 rad/s,
+    SC-1: the nominal damper 6.944 N·m·s/rad.  SC-3, SC-4: the study's published hand
+    designs (``docs/problem.md``).  SC-2: *our* start (the study publishes none): ωn = 33.8 rad/s,
     ζ = √(bk)/(2c) = 0.5, k = 236 N·m/rad (c ≈ 7 N·m·s/rad).  SC-5: the SC-4 hand design's
     natural parameters (k = 10, ω1 = ω2 = 25 rad/s, ζ1 = 0.1, ζ2 = 0.4); SC-5's further
     default starts (the boundary networks' optima) are added by the SQP.  Any other network:

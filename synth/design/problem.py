@@ -1,10 +1,10 @@
 """The design problem: one plant grid, its frequency responses, γ, the road input and the
 stability rule — and everything derived from them that evaluations reuse.
 
-A :class:`DesignProblem` owns what used to be recomputed or cached in module-level
-dictionaries: the steering loop's plant quantities (:class:`~synth.design.closed_loop.
-SteeringLoop`), the stability rule's slow-mode bounds (:func:`~synth.design.stability_rule.
-slow_bounds`), and the J_f kernel's tables.  Every optimiser holds one; the public
+A :class:`DesignProblem` owns the derived data every evaluation reuses: the steering
+loop's plant quantities (:class:`~synth.design.closed_loop.SteeringLoop`), the stability
+rule's slow-mode bounds (:func:`~synth.design.stability_rule.slow_bounds`), and the J_f
+kernel's tables.  Every optimiser holds one; the public
 functions of :mod:`synth.design.criteria`, :mod:`synth.design.sqp` and
 :mod:`synth.design.convex` accept one wherever they accept a grid.
 

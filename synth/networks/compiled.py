@@ -4,8 +4,7 @@
 :class:`CompiledResponse` gives Y(jω) for many value vectors from a flat instruction list.
 
 Why: :meth:`synth.networks.Network.admittance` rebuilds the polynomials through the tree
-with ``numpy.polymul``/``polyadd`` on every call, which dominated optimiser inner loops
-(the search's stability stage: 46 % of its CPU time).  Every coefficient of the numerator
+with ``numpy.polymul``/``polyadd`` on every call, which dominated optimiser inner loops.  Every coefficient of the numerator
 and denominator that tree produces is a polynomial in the element values with positive
 integer coefficients (series and parallel combinations only multiply and add), so its
 zero pattern — which coefficients are exactly zero, which powers of s the tree cancels —

@@ -115,7 +115,7 @@ def sc4_from_natural(zeta1: float, zeta2: float, omega_n: float, c1: float) -> d
     return {"c1": c1, "c2": c1 * zeta1 / (zeta2 - zeta1), "k": b * omega_n**2, "b": b}
 
 
-#: The study's published hand designs (element values; the spec's worked examples).
+#: The study's published hand designs (element values; ``docs/problem.md``, "Elements").
 HAND_DESIGNS = {
     "SC-3": sc3_from_natural(omega_n=33.8, zeta=0.5, c=5.744),
     "SC-4": sc4_from_natural(zeta1=0.1, zeta2=0.4, omega_n=25.0, c1=10.0),
@@ -130,7 +130,7 @@ class Biquadratic:
     The natural parameterisation (regular case a2, a0, d2, d0 > 0) is
     k = a2/d2, ω1 = √(a0/a2), ω2 = √(d0/d2), ζ1 = a1/(2√(a0 a2)), ζ2 = d1/(2√(d0 d2)),
     i.e. Y = k (s² + 2ζ1ω1 s + ω1²)/(s² + 2ζ2ω2 s + ω2²).  PR iff
-    ζ1 ζ2 ≥ (ω1 − ω2)²/(4 ω1 ω2) (the spec's theorem).
+    ζ1 ζ2 ≥ (ω1 − ω2)²/(4 ω1 ω2) (the biquadratic PR test, ``docs/problem.md``).
     """
 
     a2: float

@@ -13,48 +13,9 @@ format), :mod:`~synth.paper.plant_figures` (Figs 5–10 from any grid),
 :mod:`~synth.paper.report` (plan, run, write).
 """
 
-from __future__ import annotations
-
-from pathlib import Path
-
-import numpy as np
-
-from synth.paper.context import PaperContext
-from synth.paper.report import PLAN, PaperResult, write_report
+from synth.paper.build import build_paper, describe_plant
+from synth.paper.report import PLAN, PaperResult
 from synth.paper.settings import MODES, PaperSettings, settings_for
 
 __all__ = ["build_paper", "describe_plant", "PaperResult", "PaperSettings", "settings_for",
            "MODES", "PLAN"]
-
-
-def describe_plant(spec: str | None, grid) -> dict:
-    """Provenance of the plant: kind (shipped, synthetic, file), version and grid extent."""
-    if spec in (None, ""):
-        kind, description = "shipped", ("the shipped calibrated GSX-R1000-class plant "
-                                         "(`synth/data/plant_gsxr1000.npz`)")
-    elif spec.startswith("synthetic"):
-        kind, description = "synthetic", (f"the synthetic test plant (`--plant {spec}`), a "
-                                          "fixture, not a motorcycle")
-    else:
-        kind, description = "file", f"the ModelGrid file `{spec}`"
-    rolls, speeds = np.unique(grid.roll_deg), np.unique(grid.speed)
-    return {"spec": spec, "kind": kind, "description": description, "version": grid.version,
-            "models": len(grid), "states": grid.state_count, "roll_count": int(rolls.size),
-            "roll_min": float(rolls.min()), "roll_max": float(rolls.max()),
-            "speed_count": int(speeds.size), "speed_min": float(speeds.min()),
-            "speed_max": float(speeds.max())}
-
-
-def build_paper(output: str | Path = "paper", mode: str = "full", plant: str | None = None,
-                jobs: int = 2, progress: bool = True, command: str | None = None) -> PaperResult:
-    """Regenerate the report folder ``output`` from scratch (see the module docstring)."""
-    from synth.design.plant_source import load_plant
-
-    settings = settings_for(mode, jobs=jobs)
-    grid, fr = load_plant(plant)
-    ctx = PaperContext(grid=grid, fr=fr, plant=describe_plant(plant, grid), settings=settings,
-                       out=Path(output))
-    if command is None:
-        command = "synth paper" + ("" if mode == "full" else f" --{mode}") + (
-            f" --plant {plant}" if plant else "") + f" --output {output}"
-    return write_report(ctx, command, progress=progress)

@@ -26,6 +26,7 @@ from tqdm import tqdm
 
 from synth.design.stability_rule import DEFAULT_RULE
 from synth.paper.context import PaperContext, json_safe
+from synth.paper.settings import MODES, settings_for
 from synth.paper.tables import Table, fmt
 
 #: The plan: section modules of :mod:`synth.paper.sections`, in order.
@@ -194,8 +195,6 @@ SETTING_WORDS = {
 def modes_table(current: str, jobs: int) -> Table:
     """Every setting of every mode side by side (from :func:`settings_for`), so a report
     states what its own mode did and what the others do."""
-    from synth.paper.settings import MODES, settings_for
-
     modes = {m: settings_for(m).to_dict() for m in MODES}
     rows = [[SETTING_WORDS.get(k, k)] + [", ".join(map(str, modes[m][k]))
                                           if isinstance(modes[m][k], list) else modes[m][k]

@@ -1,52 +1,8 @@
-"""Bott–Duffin synthesis: any positive-real function, no transformers (series-parallel).
+"""Bott–Duffin synthesis: any positive-real function, no transformers (series-parallel),
+and the RPFG bridge simplification (:func:`bott_duffin_rpfg`, one reactive element fewer
+per step).
 
-Recursion on F (an admittance, role Y, or an impedance, role Z; see
-:mod:`synth.realize.rational`):
-
-1. remove the poles of F on the imaginary axis (0, ∞, ±jω): Foster elements;
-2. if what is left has a zero on the axis, realise its inverse in the other role;
-3. remove the minimum of Re F(jω) as a damper (:func:`synth.pr.min_real_part`); the
-   rest F₁ has Re F₁(jω₀) = 0;
-4. if F₁(jω₀) = 0 go to 2; if F₁(jω₀) = jX with X > 0 apply the Bott–Duffin step to F₁
-   (with X < 0 to 1/F₁ in the other role, where the reactance is positive).
-
-Bott–Duffin step (Richards' theorem).  For k > 0,
-R(s) = (k F(s) − s F(k)) / (k F(k) − s F(s)) is PR with deg R ≤ deg F, and
-
-    F(s) = k F(k) R / (k + s R)  +  s F(k) / (k + s R).
-
-Choosing k > 0 with F(k) = k X/ω₀ puts a zero of R at ±jω₀, so F(k)·R and F(k)/R each
-lose two degrees once the axis pole/zero is removed.  In role Z the identity is the series
-connection of [F(k)R ∥ inerter b = 1/(k F(k))] and [spring k = k/F(k) ∥ F(k)/R]; in role Y
-the parallel connection of [F(k)R in series with spring k = k F(k)] and [inerter
-b = F(k)/k in series with F(k)/R].  A biquadratic minimum function takes 6 reactive
-elements and 2 dampers; a general biquadratic one more damper (the removed minimum).
-
-The factor (s − k) common to both polynomials of R is divided out exactly (synthetic
-division); everything else cancels through :meth:`Immittance.make`.
-
-RPFG simplification (:func:`bott_duffin_rpfg`; Reza, Pantell, Fialkow and Gerst found it
-concurrently in 1954–55; Hughes, IEEE TAC 62(9) 2017, calls these the RPFG networks: 5
-reactive elements and 2 dampers for a biquadratic minimum function, against Bott–Duffin's
-6 and 2).  The two paths of the role-Y step, [F(k)R — spring K] ∥ [inerter B — F(k)/R],
-form a balanced bridge.  Write F(k)R = tank(k_A ∥ b_A) in series with A' and
-F(k)/R = series(k_D, b_D) in parallel with D' (both tuned to ω₀; A'·D' = F(k)²).  The
-bridge T1–x: A', x–T2: spring K', T1–y: inerter B, y–T2: D' ∥ series(k', b'),
-x–y: inerter E with K' = K k_A/(K + k_A), E = K'/ω₀², k' = σ k_D, b' = k'/ω₀²,
-σ = 1 + K'/(B ω₀²) has admittance F (the tank is gone: one reactive element fewer).  These
-formulas were found by matching a least-squares fit over all 7-element bridges for a
-biquadratic minimum function to the Bott–Duffin values and are checked for every step:
-the bridge is evaluated against F from the exact sub-functions before it is built, and a
-step where it does not match (RPFG_CHECK_RTOL) keeps the classic form.  Role Z builds the
-planar dual (arms a, c, b, d, e with dual elements).  After a bridge step the
-sub-functions differ from the classic ones, so for a higher degree the total can exceed
-classic Bott–Duffin's (seen once in 25 random degree-3…5 functions); ``auto`` takes the
-smaller.
-
-Tolerances: the minimum real part counts as zero when it is below ``MIN_RTOL`` = 1e-10 of
-|F(jω₀)| (rounding of a function whose minimum algebra made exactly zero), and F₁(jω₀)
-counts as zero when |F₁(jω₀)| <= ``ZERO_RTOL`` = 1e-8·scale (the zero is then removed as an
-axis zero).
+How it works: ``docs/design_notes.md``, "Bott–Duffin and the RPFG bridges".
 """
 
 from __future__ import annotations
@@ -60,8 +16,10 @@ from synth.networks import GraphNetwork, Network, SeriesParallelNetwork, parse
 from synth.networks.elements import Kind
 from synth.networks.tree import Element, Node, Parallel, Series, flatten
 from synth.pr import min_real_part
-from synth.realize.rational import (Builder, Immittance, combine, degree, remove_axis_poles,
-                                    remove_resonant_pair)
+from synth.realize.rational import (
+    Builder, Immittance, combine, degree, finalise, remove_axis_poles,
+    remove_resonant_pair,
+)
 
 MIN_RTOL = 1e-10
 ZERO_RTOL = 1e-8
@@ -318,8 +276,6 @@ def _count_bridges(node) -> int:
 
 def to_network(node, builder: Builder) -> tuple[Network, dict[str, float]]:
     """The built tree (possibly with Bridges) as a network with finalised element names."""
-    from synth.realize.rational import finalise
-
     if not _count_bridges(node):
         node, values = finalise(flatten(node), builder)
         return SeriesParallelNetwork(node), values

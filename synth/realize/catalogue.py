@@ -1,43 +1,10 @@
 """Catalogue realisation: the smallest enumerated network that realises the target.
 
-Networks come from :func:`topologies.iter_networks` (smallest first, series-parallel
-before bridges within a size).  For each one:
+Networks come from :func:`topologies.iter_networks`, smallest first; an exact structure
+filter keeps the candidates whose admittance can equal the target (directly or through a
+pole–zero cancellation), and their element values are found numerically.
 
-1. **Structure filter (exact).**  The network's admittance at seeded random element
-   values gives its generic *support*: the degrees of the coprime numerator P and
-   denominator Q and which coefficients are nonzero.  Every coefficient of P and Q is a
-   sum of products of element values (matrix-tree theorem), so at *any* positive values a
-   coefficient is either structurally zero or strictly positive: the support, and in
-   particular the multiplicity of s = 0 and the leading degrees, are the same for all
-   positive values.  Hence the network realises the target num/den at some positive
-   values only if P = g·num and Q = g·den for a polynomial g of degree
-   d = deg P − deg num = deg Q − deg den ≥ 0 with g(0) ≠ 0.  Two classes follow:
-
-   * d = 0, *exact* candidates: the support equals the target's;
-   * d ≥ 1, *cancelling* candidates: both degrees exceed the target's by the same d and
-     the multiplicities of s = 0 agree.  The admittance reaches the target's degree only
-     through a common factor g of degree d (pole–zero cancellation at special values) —
-     e.g. the 5-element bridge with dampers c₁ = c₂ = 0.5, inerters b₁ = b₂ = 0.3 and a
-     spring k = 0.6 across the middle, generic degree 3, realises the biquadratic minimum
-     function (s² + 0.6 s + 1)/(s² + 5/3 s + 4) with g = s + 5/3.
-
-   Within one element count the exact candidates are tried first.  The filter is
-   complete (no network outside it can match); what the search cannot prove is absence:
-   the values are found numerically from seeded starts.
-2. **Values (numerical).**  Exact candidates: Levenberg–Marquardt in the log-values on
-   the log-ratios of the normalised coefficients (network vs target) from ``STARTS``
-   seeded quasi-random starts around the target's natural scales.  Cancelling candidates
-   (whose coefficients cannot be compared one by one): Levenberg–Marquardt on the
-   relative frequency-response error at 24 frequencies from the same starts, a short run
-   first (dropped unless the error is below ``SHORT_ACCEPT``); a solution with an element
-   more than ``DEGENERATE_DECADES`` decades from its natural scale is refused (that element
-   is effectively a short or an open circuit: a smaller network, searched earlier).
-   Either way a candidate is accepted when the relative frequency-response error is at
-   most 1e-8; it is then polished (:mod:`synth.realize.fit`) and verified at the 200
-   verification frequencies.
-
-The first network that passes both is returned.  Example: the SC-4 notch admittance
-gives back ``s(c1,p(c2,k,b))`` with c1 = 10, c2 = 3.33, k = 416.67, b = 0.667.
+How it works: ``docs/design_notes.md``, "The catalogue realisation".
 """
 
 from __future__ import annotations
@@ -50,9 +17,11 @@ from synth.errors import InfeasibleError, NotPositiveRealError
 from synth.networks import Kind, Network, SeriesParallelNetwork
 from synth.networks.tree import Element, Series
 from synth.poly import strip_common_s, trim_leading
+from synth.realize.fit import fit_values, screen_starts, polish
 from synth.realize.nodal import NodalEvaluator
 from synth.realize.rational import Immittance, frequency_scale
 from synth.realize.result import VERIFY_RTOL, Realisation, verification_frequencies, verify
+import topologies
 
 STARTS = 4
 ACCEPT_RTOL = 1e-8
@@ -233,8 +202,6 @@ def candidates(num, den, max_elements: int = MAX_ELEMENTS, series_parallel_only:
     :func:`topologies.iter_networks` (e.g. ``min_elements``, ``max_per_kind={"c": 2}``,
     ``max_reactive``).
     """
-    import topologies
-
     f = Immittance.make(num, den, "Y")
     target = support(f.num, f.den, frequency_scale(f.num, f.den))
     rng = np.random.default_rng(SEED)
@@ -261,8 +228,6 @@ def solve_values_cancelling(network: Network, num, den, seed: int = SEED):
     reaches an exact, non-degenerate match.
     """
     from scipy.stats import qmc
-
-    from synth.realize.fit import fit_values, screen_starts
 
     base = _natural(network, num, den)
     unit = qmc.Halton(d=base.size, scramble=True, seed=seed).random(STARTS)
@@ -305,7 +270,6 @@ def catalogue(num, den, max_elements: int = MAX_ELEMENTS, series_parallel_only: 
         values, err = solve(network, f.num, f.den)
         if values is None or err > ACCEPT_RTOL:
             continue
-        from synth.realize.fit import polish
 
         values = polish(network, values, f.num, f.den)
         error = verify(network, values, f.num, f.den)

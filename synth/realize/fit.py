@@ -14,6 +14,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from synth.networks import Network, SeriesParallelNetwork
+from synth.realize.nodal import NodalEvaluator
 from synth.realize.result import verification_frequencies
 
 _STEP = 1e-7  # forward-difference step in log-value: √eps-sized, for a well-scaled residual
@@ -71,7 +72,6 @@ def polish(network: Network, values: dict[str, float], num, den) -> dict[str, fl
     evaluate = None
     if not isinstance(network, SeriesParallelNetwork):
         # spanning-tree enumeration is exponential in the size; nodal analysis is not
-        from synth.realize.nodal import NodalEvaluator
 
         evaluate = NodalEvaluator(network).response
     omega = verification_frequencies(num, den)

@@ -30,7 +30,7 @@ import networkx as nx
 import numpy as np
 
 from synth.networks import GraphNetwork, Kind, Network, SeriesParallelNetwork
-from synth.networks.tree import Element, Node, Parallel, Series, flatten
+from synth.networks.tree import Element, Node, Parallel, Series, flatten, leaves
 from synth.realize.result import VERIFY_RTOL, Realisation, response, verification_frequencies, verify
 
 #: Merged and unmerged networks must agree to this relative error (rounding of the sums).
@@ -62,8 +62,6 @@ def merge_tree(node: Node, values: dict[str, float]
 
 
 def _leaves(node: Node):
-    from synth.networks.tree import leaves
-
     return leaves(node)
 
 

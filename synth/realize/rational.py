@@ -35,8 +35,8 @@ import numpy as np
 
 from synth.errors import NotPositiveRealError, ParameterError
 from synth.networks.elements import Kind
-from synth.networks.tree import Element, Node, Parallel, Series, flatten
-from synth.poly import cancel_common_roots
+from synth.networks.tree import Element, Node, Parallel, Series, flatten, leaves
+from synth.poly import cancel_common_roots, degree, trim_leading
 
 AXIS_RTOL = 1e-7
 COEFF_RTOL = 1e-12
@@ -45,14 +45,7 @@ RESIDUE_RTOL = 1e-3
 
 
 def _trim(p: np.ndarray) -> np.ndarray:
-    p = np.atleast_1d(np.asarray(p, dtype=float))
-    nz = np.flatnonzero(p)
-    return p[nz[0]:] if nz.size else np.zeros(1)
-
-
-def degree(p: np.ndarray) -> int:
-    p = _trim(p)
-    return -1 if not np.any(p) else p.size - 1
+    return trim_leading(np.atleast_1d(np.asarray(p, dtype=float)))
 
 
 def _clean(p: np.ndarray, scale_w: float) -> np.ndarray:
@@ -271,8 +264,6 @@ def remove_axis_poles(f: Immittance, builder: Builder) -> tuple[list[Node], Immi
 
 def finalise(node: Node, builder: Builder) -> tuple[Node, dict[str, float]]:
     """Rename provisional elements k_1, c_2, … to k1, k2, c (numbered per kind in order)."""
-    from synth.networks.tree import leaves
-
     leaf_list = list(leaves(node))
     totals: dict[Kind, int] = {}
     for leaf in leaf_list:

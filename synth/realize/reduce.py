@@ -1,40 +1,11 @@
 """Reduce a near-degenerate target before realising it, within a stated tolerance.
 
-An optimiser that works on the positive-real boundary can return an admittance with a
-root far outside the band where the design matters — a denominator root at −1e-8 rad/s
-beside the design band 20–70 rad/s — or a pole and a zero that almost cancel.  Realised
-faithfully, such a root costs absurd elements (a 3.9e10 N·m·s/rad damper with 1e17 kg·m²
-inerters: the network reproduces behaviour at 1e-9 rad/s that nobody needs).
-:func:`reduce_target` removes these features when the admittance changes by at most
-``tol`` (relative, max over a stated band of interest) and reports every step.
+:func:`reduce_target` removes stray roots far outside a band of interest and near
+pole–zero cancellations when the admittance changes by at most ``tol`` (relative, over
+the band, against the original target), keeps the result positive real, and reports
+every step.
 
-Reductions tried, each measured on the band (a grid of :data:`BAND_POINTS` log-spaced
-frequencies) against the ORIGINAL target, so the tolerance bounds the total change:
-
-* ``leading`` / ``trailing``: drop a tiny first or last coefficient of the numerator or
-  the denominator (a root near infinity or near zero); closeness = max over the band of
-  |a_i (jω)^i| / |p(jω)|.
-* ``zero-root``: move a root far below the band (|r| < ω_lo) to s = 0: the factor
-  (s − r) becomes s; closeness = |r| / ω_lo.
-* ``infinite-root``: drop a root far above the band (|r| > ω_hi): the factor (s − r)
-  becomes −r; closeness = ω_hi / |r|.
-* ``cancel``: remove a pole and the nearest zero; closeness = |p − z| / min over the band
-  |jω − p| (the relative change of the factor (s − z)/(s − p) on the band).
-
-Complex roots move with their conjugates.  A reduction is kept only if the reduced
-function is positive real (:func:`synth.pr.is_positive_real` with its default
-tolerances, the check realisation itself applies).  If it is not — a boundary optimum has
-Re Y(jω) = 0 somewhere, and moving a pole can push that minimum just below zero — the
-smallest PR-restoring change is tried: a damper c = (1 + 1e-3)·max(0, −min_ω Re Y(jω))
-in parallel (the smallest constant that lifts Re Y back to 0; the 1e-3 keeps it off the
-boundary by rounding).  The repair is part of the reported error and said in the step.
-Otherwise the step is skipped and listed as such.
-
-The band is the caller's to state (e.g. a design band); the default,
-:func:`default_band`, is three decades either side of the median nonzero root magnitude
-of numerator and denominator — where the function does something, with stray roots far
-away not moving the median.  The module knows nothing of what the admittance is used for:
-re-evaluating a design criterion on the reduced function is the caller's job.
+How it works: ``docs/design_notes.md``, "Reducing a near-degenerate target".
 """
 
 from __future__ import annotations
@@ -45,6 +16,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from synth.errors import ParameterError
+from synth.pr import is_positive_real
+from synth.realize.target import prepare
 
 #: Frequencies of the band grid on which every reduction is measured.
 BAND_POINTS = 400
@@ -147,8 +120,6 @@ def reduce_target(num, den, tol: float, band: tuple[float, float] | None = None
     valid target (see :func:`synth.realize.prepare`); the result is positive real.
     Raises :class:`ParameterError` for a bad tolerance or band.
     """
-    from synth.realize import prepare
-
     if not (isinstance(tol, (int, float)) and math.isfinite(tol) and 0 < tol < 1):
         raise ParameterError(f"reduction tolerance must be in (0, 1), got {tol!r}")
     num0, den0 = prepare(num, den)
@@ -202,7 +173,6 @@ def _next_step(state: ReducedTarget, tried: set[str]):
 
 def _made_pr(reduction: Reduction, num, den):
     """(num, den) if PR; else repaired by a parallel damper (noted); else marks skipped."""
-    from synth.pr import is_positive_real
 
     if np.any(num) and is_positive_real(num, den).positive_real:
         return num, den

@@ -18,8 +18,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from synth.netlist import to_spice
 from synth.networks import Kind, Network, SeriesParallelNetwork
 from synth.networks.elements import UNITS
+from synth.realize.nodal import NodalEvaluator
 
 VERIFY_POINTS = 200
 VERIFY_RTOL = 1e-8
@@ -58,7 +60,6 @@ def response(network: Network, values: dict[str, float], omega: np.ndarray) -> n
     """
     if isinstance(network, SeriesParallelNetwork):
         return network.frequency_response(values, omega)
-    from synth.realize.nodal import NodalEvaluator
 
     x = np.array([values[n] for n in network.element_names], dtype=float)
     return NodalEvaluator(network).response(x[None, :], np.asarray(omega, float))[0]
@@ -120,7 +121,6 @@ class Realisation:
 
             return re.sub(r"^(\.subckt|\.ends) compensator\b", lambda m: f"{m.group(1)} {name}",
                           self.spice_text, flags=re.MULTILINE)
-        from synth.netlist import to_spice
 
         return to_spice(self.network, self.values, name)
 

@@ -24,15 +24,10 @@ Example::
     build_report("results.sqlite", top=10)["results"][0]
 """
 
+from synth.search.report import build_report
 from synth.search.runner import SearchSpec, SearchSummary, run_search
 from synth.search.store import ResultRecord, ResultStore, Scope
 
 __all__ = ["SearchSpec", "SearchSummary", "run_search", "ResultRecord", "ResultStore",
            "Scope", "build_report"]
 
-
-def build_report(*args, **kwargs):
-    """See :func:`synth.search.report.build_report` (imported on first use: matplotlib)."""
-    from synth.search.report import build_report as _build
-
-    return _build(*args, **kwargs)

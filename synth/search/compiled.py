@@ -2,14 +2,10 @@
 
 :class:`FastNetworkTarget` is a :class:`~synth.design.parameterisation.NetworkParameterisation`
 whose ``admittance`` is a :class:`~synth.networks.compiled.CompiledAdmittance`; the
-search's optimiser hands it to the design package's SQP (in the stability stage
-``Network.admittance`` was 46 % of the CPU time: cProfile, three 4-element families on the
-shipped plant, 12.3 of 26.7 s).  Its ``response`` is a :class:`~synth.networks.compiled.CompiledResponse`: the
+search's optimiser hands it to the design package's SQP.  Its ``response`` is a :class:`~synth.networks.compiled.CompiledResponse`: the
 tree's own arithmetic (element admittances, parallel sums, series sums of inverses, in
 the same order, so bit for bit the same values) from a flat instruction list, without the
-tree walk and value validation of ``Network.frequency_response`` (that walk was 26 % of
-the CPU time of the search's optimiser: cProfile, 12 six-element and 8 five-element
-families on the shipped plant with parent starts, 25.9 of 99.0 s).  Exact verdicts (what
+tree walk and value validation of ``Network.frequency_response``.  Exact verdicts (what
 is stored) still use ``Network.admittance`` and ``Network.frequency_response``.
 """
 

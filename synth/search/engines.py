@@ -1,28 +1,10 @@
 """Where tasks run: in this process, in a local process pool, or on Dask distributed.
 
-Every engine maps :func:`synth.search.tasks.run_task` over tasks and yields result
-records as they complete (:meth:`Engine.map_as_ready`).  A task may *wait for* other
-tasks (a family for its parent families, whose stored optima are its warm starts): it is
-dispatched as soon as every task it waits for has been yielded — and so stored, the
-caller storing each record before asking for the next —, not when a whole element count
-is done, and ``prepare`` fills it in at that moment.  Ready tasks are handed out one at a
-time, at most :meth:`Engine.in_flight` at once, in :func:`balanced_order` — smallest
-element count first, as the runner plans them, and within one element count the longest
-expected first —, so the run ends on short tasks instead of one worker finishing a long
-one while the other idles.  Which task waits for which is the caller's rule, and what a
-task computes depends only on the records it waited for: results never depend on the
-engine or on the order of completion.  Workers open the plant by path once per process
-(:func:`synth.search.plant_cache.cached_plant`); nothing but the small task and config
-objects crosses process boundaries.
+``SerialEngine``, ``LocalEngine(jobs)`` (a fork-server pool) and ``DaskEngine(scheduler)``
+map :func:`synth.search.tasks.run_task` over tasks and yield records as they complete;
+results never depend on the engine or on the order of completion.
 
-* ``SerialEngine`` — in this process, in order (debugging, tiny runs).
-* ``LocalEngine(jobs)`` — a fork-server process pool (modules pre-imported once, workers
-  fork from a process without threads); workers pin BLAS to one thread
-  (no oversubscription on a 2-core runner) and ignore SIGINT so that Ctrl-C reaches only
-  the parent, which then cancels what is queued and terminates the pool.
-* ``DaskEngine(scheduler)`` — Dask distributed; a loopback ``LocalCluster`` when no
-  scheduler address is given.  With a remote scheduler the plant cache path must be
-  readable by every worker (shared file system).
+How it works: ``docs/design_notes.md``, "Search engines".
 
 Example::
 
@@ -46,6 +28,7 @@ from abc import ABC, abstractmethod
 from pathlib import Path
 from typing import Any, Callable, Collection, Iterator, Mapping, Sequence
 
+import synth
 from synth.errors import SynthError
 from synth.search.plant_cache import cached_plant
 from synth.search.store import ResultRecord
@@ -72,8 +55,6 @@ def worker_path_env() -> dict[str, str]:
     off the path, and the folder this package was imported from goes first on
     ``PYTHONPATH`` (unless it is a site-packages folder, which is on the path anyway)."""
     import site
-
-    import synth
 
     root = str(Path(synth.__file__).resolve().parent.parent)
     env = {"PYTHONSAFEPATH": "1"}

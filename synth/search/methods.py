@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from synth.design.sqp import optimize_network
 from synth.errors import SynthError
 from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.networks import Network
@@ -60,8 +61,6 @@ def optimize_sqp(subject: Network | str, grid: ModelGrid, fr: FrequencyResponseS
     ``stable=False`` rather than raised, so the search records it and moves on.
     ``problem``: the worker's DesignProblem of the plant, if held (else built).
     """
-    from synth.design.sqp import optimize_network
-
     plant = problem if problem is not None else grid
     result = optimize_network(subject, plant, fr, criterion=criterion, n_random=n_starts,
                               seed=seed, max_iter=max_iter, raise_if_infeasible=False)

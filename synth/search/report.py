@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Any
 
 from synth.errors import SynthError
+from synth.netlist import to_json_netlist, to_spice
 from synth.networks import parse
 from synth.search.store import ResultRecord, ResultStore, Scope
 
@@ -265,8 +266,6 @@ def _label_lines(ax, lines: list[tuple[str, str, float]]) -> None:
 
 def export_winners(rows: list[dict[str, Any]], out: Path) -> list[dict[str, Any]]:
     """SPICE and JSON netlists (and drawings when :mod:`synth.draw` exists) of ``rows``."""
-    from synth.netlist import to_json_netlist, to_spice
-
     draw = _drawer()
     exported = []
     for i, row in enumerate(rows, 1):

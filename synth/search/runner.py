@@ -1,29 +1,10 @@
 """Run a topology search: plan the tasks, skip what is stored, optimise the rest, store each.
 
-The plan has one task per admittance family (its representative network), smallest
-first, plus the references SC-1 … SC-5 (SC-5: the PR biquadratic in its natural
-parameters).  SC-1 … SC-4 are networks: when the search contains one's family, that
-family's task *is* the reference (optimised once, from the study's hand start as well as
-the random starts, stored under the family key with ``name`` "SC-k"); only references
-whose family is not searched get a task of their own.  Results are stored one transaction per topology as they
-complete, so a run stopped in any way — Ctrl-C, SIGKILL, power cut — resumes where it
-stopped when started again with the same store: finished topologies are skipped, nothing
-finished is lost.
+One task per admittance family plus the references SC-1 … SC-5; each result is stored
+as it completes, so a stopped run resumes where it stopped; a
+:class:`~synth.search.store.Scope` decides which stored results a run may reuse.
 
-With the default J_f optimiser, families start from their *parent* families' stored
-optima (:mod:`synth.search.parents`: one element opened or shorted): a family is
-dispatched as soon as its parent families in the run are stored (not when a whole
-element count is done) and is given their results then (:class:`_ParentStarts`,
-:func:`parent_warm_starts`), so results stay the same on every engine, in any order of
-completion and after a resume.  The references (SC-5, the order chain) have no parents
-and start at once, beside the families.
-
-Which stored results a run may reuse is decided by its :class:`~synth.search.store.Scope`:
-the plant version, the criterion, and a hash of everything else that changes a result
-(package version, optimiser, starts, iterations, base seed, design frequencies, parent
-starts).
-Enumeration options (``max_elements``, kinds, …) are not part of it, so a search to 5
-elements reuses every result of an earlier search to 4.
+How it works: ``docs/design_notes.md``, "Search runs: plan, resume, scope".
 
 Example::
 
@@ -47,17 +28,21 @@ from tqdm import tqdm
 
 from synth import __version__
 from synth.design.stability_rule import DEFAULT_RULE
+from synth.enumeration import check_families
 from synth.errors import SynthError
 from synth.lti import FrequencyResponseSet, ModelGrid, version_key
 from synth.networks import NAMED_NETWORKS, Network, parse
 from synth.search.engines import check_engine_options, make_engine
-from synth.search.parents import reductions
 from synth.search.methods import (
     METHODS, ORDER_OPTIMIZER, REFERENCE_TARGETS, SC5_OPTIMIZER, method_path, order_target,
 )
+from synth.search.parents import reductions
 from synth.search.plant_cache import frequency_key, plant_version, write_plant_cache
 from synth.search.store import ResultRecord, ResultStore, Scope, StoreLock, check_store_file
-from synth.search.tasks import NO_NETWORK, Task, TaskConfig, task_seed
+from synth.search.tasks import NO_NETWORK, Task, TaskConfig, check_optimizer, task_seed
+import topologies
+from topologies import canonical_key, same_family
+from topologies.filters import Filters
 
 CRITERIA = ("Jf", "Jt")
 #: Part of the result settings when families start from their parents (a changed
@@ -121,19 +106,11 @@ class SearchSpec:
             raise SearchError("--starts must be ≥ 0 and --max-iter ≥ 1")
         if self.order_curve is not None and self.order_curve < 0:
             raise SearchError("--order-curve must be ≥ 0")
-        try:
-            from synth.enumeration import check_families
-            from topologies.filters import Filters
-        except ImportError:
-            pass                    # no enumerator: enumerate_families says so when used
-        else:
-            check_families(Filters.make(self.max_elements, kinds=self.kinds,
-                                        series_parallel_only=self.series_parallel_only,
-                                        irreducible=self.irreducible,
-                                        max_reactive=self.max_reactive))
+        check_families(Filters.make(self.max_elements, kinds=self.kinds,
+                                    series_parallel_only=self.series_parallel_only,
+                                    irreducible=self.irreducible,
+                                    max_reactive=self.max_reactive))
         if self.optimizer is not None:
-            from synth.search.tasks import check_optimizer
-
             check_optimizer(self.optimizer)
 
     @property
@@ -279,8 +256,6 @@ def merge_named_references(spec: SearchSpec, tasks: Sequence[Task],
     separate reference task is dropped, so each is optimised once.  Returns (search
     tasks, remaining reference tasks).
     """
-    from topologies import same_family
-
     out = list(tasks)
     rest = []
     for ref in references:
@@ -312,12 +287,8 @@ def network_text(network: Network) -> str:
 
 
 def enumerate_families(spec: SearchSpec) -> Iterable[FamilyLike]:
-    """The enumerator's families for ``spec`` (imported lazily: :mod:`topologies`)."""
-    try:
-        from topologies import iter_families
-    except ImportError as exc:
-        raise SearchError(f"the topology enumerator is not available: {exc}") from None
-    return iter_families(spec.max_elements, series_parallel_only=spec.series_parallel_only,
+    """The enumerator's families for ``spec``."""
+    return topologies.iter_families(spec.max_elements, series_parallel_only=spec.series_parallel_only,
                          irreducible=spec.irreducible, kinds=spec.kinds,
                          max_reactive=spec.max_reactive)
 
@@ -393,10 +364,6 @@ def _plan(spec: SearchSpec, store: ResultStore, families: Iterable[FamilyLike] |
 
 def enumerator_fingerprint() -> str:
     """Hash of the :mod:`topologies` sources: a changed enumerator never reuses a plan."""
-    try:
-        import topologies
-    except ImportError as exc:
-        raise SearchError(f"the topology enumerator is not available: {exc}") from None
     files = sorted(p for d in topologies.__path__ for p in Path(d).glob("*.py"))
     return version_key(*[hashlib.sha256(p.read_bytes()).hexdigest() for p in files])
 
@@ -434,8 +401,6 @@ class _ParentStarts:
 def parent_keys(task: Task) -> set[str]:
     """Family keys of ``task``'s parents (its network's reductions; empty for targets
     without a series-parallel network)."""
-    from topologies import canonical_key
-
     if task.network == NO_NETWORK or task.network.startswith("{"):
         return set()
     return {canonical_key(red.network) for red in reductions(parse(task.network))}
@@ -447,8 +412,6 @@ def parent_warm_starts(task: Task, stored: Mapping[str, ResultRecord]) -> tuple:
     matching topology, that optimum mapped onto ``task``'s elements (duplicates once);
     a parent stored without a stable design gives ``(key, ())`` (no start, but the
     optimiser learns that it was tried)."""
-    from topologies import canonical_key
-
     if task.role != "search" or task.network == NO_NETWORK or task.network.startswith("{"):
         return ()
     out: list = []

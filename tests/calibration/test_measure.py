@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from synth.calibration import measure as M
-from synth.calibration.calibrate import _residual_count, bounds_of
-from synth.calibration.cli import register_cli
-from synth.calibration.report import markdown
 from synth.calibration import parameter_set as ps
+from synth.calibration.calibrate import _residual_count, bounds_of
+from synth.calibration.report import markdown
+from synth.cli.plant_calibration import register_cli
 from synth.errors import ParameterError
 
 

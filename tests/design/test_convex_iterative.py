@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from synth.design.closed_loop import closed_loop_eigenvalues
 from synth.design.convex import (
     ConvexSettings, best_damper, family_for, optimize_convex, order_bound,
 )
@@ -18,7 +19,6 @@ from synth.design.convex.families import network_family, pr_family
 from synth.design.convex.iterative import (
     StepModel, _scale, linearise, problem_for, run_convex, solve_step, _violations, _worst,
 )
-from synth.design.closed_loop import closed_loop_eigenvalues
 from synth.design.criteria import evaluate_admittance
 from synth.errors import InfeasibleError, ParameterError
 from synth.networks import HAND_DESIGNS, named_network
@@ -210,7 +210,7 @@ def test_a_run_failing_verification_gives_way_to_the_next(grid, fr, monkeypatch)
     """If the best run's end fails the criteria module's re-check (a marginal mode on the
     axis can flip between two eigenvalue computations), the next verified run is returned
     and the failure is recorded; before, the whole optimisation raised."""
-    import synth.design.convex as convex
+    import synth.design.convex.optimize as convex
     real = convex.verified_result
     calls = []
 

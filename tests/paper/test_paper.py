@@ -234,7 +234,10 @@ def test_convex_section_runs_no_second_sqp(paper, monkeypatch, tmp_path):
     def no_sqp(*args, **kwargs):
         raise AssertionError("the convex section ran SQP a second time")
 
+    import synth.design.convex.optimize as convex_optimize
+
     monkeypatch.setattr(sqp_module, "optimize_network", no_sqp)
+    monkeypatch.setattr(convex_optimize, "optimize_network", no_sqp)     # its own binding
     _, _, results, _ = paper
     grid, fr = load_plant(PLANT)
     ctx = PaperContext(grid=grid, fr=fr, plant=results["plant_info"],

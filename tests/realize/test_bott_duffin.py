@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from synth.networks import Biquadratic, SeriesParallelNetwork
-from synth.networks.tree import Element, Parallel, Series, relabel
 from synth.networks.elements import Kind
+from synth.networks.tree import Element, Parallel, Series, relabel
 from synth.realize import realize
 from synth.realize.bott_duffin import richards_function, richards_k
 from synth.realize.rational import Immittance
@@ -79,7 +79,7 @@ def test_small_reactance_at_the_minimum_is_a_bott_duffin_step_not_an_axis_zero()
     # F₁(jω₀) = jX with tiny X, whose zeros lie *near* (not on) the axis (found by
     # hypothesis; the value test at jω₀ decides).
     bq = Biquadratic.from_natural(1.0, 1.0, 0.99999, 0.5, 1.0)
-    from synth.realize import _realize_one, prepare
+    from synth.realize.pipeline import _realize_one, prepare
 
     raw = _realize_one("bott-duffin", *prepare(bq.numerator, bq.denominator))
     assert raw.verification_error < 1e-8 and raw.element_count == 9

@@ -2,7 +2,8 @@
 
 import numpy as np
 
-from synth.realize import _realize_one, prepare, realize
+from synth.realize import prepare, realize
+from synth.realize.pipeline import _realize_one
 from synth.realize.prune import prune
 from synth.realize.result import verify
 

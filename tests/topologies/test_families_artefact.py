@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pytest
 
-import topologies
 from synth.networks import parse
+import topologies
 from topologies import artefact, families
 from topologies.families import STATS, _Map, _TooLarge, _Work, group_families
 from topologies.filters import Filters
@@ -26,7 +26,7 @@ SAMPLE_BUCKETS, SAMPLE_SEED = 3, 2026
 def document():
     doc = artefact._document(artefact.ARTEFACT_PATH, artefact.grouping_version())
     assert doc is not None, ("the families artefact is missing or stale: regenerate it with "
-                             "`python -m topologies.artefact --write`")
+                             "`python -m synth.cli._artefact --write`")
     return doc
 
 
@@ -65,7 +65,7 @@ def test_iter_families_reads_covered_requests_only(document, monkeypatch):
     assert artefact.stored_families(Filters.make(7)) is None
     assert artefact.covers(Filters.make(5, max_per_kind={"c": 5}))       # same filter
     called = []
-    monkeypatch.setattr(artefact, "stored_families", lambda f: called.append(f))
+    monkeypatch.setattr(topologies.api, "stored_families", lambda f: called.append(f))
     list(topologies.iter_families(2))
     assert called                                 # covered requests go to the artefact
     called.clear()

@@ -3,53 +3,11 @@
 Public: :func:`order_best` (the project's one answer per degree: the better of two
 chains, what ``synth bound``, the search's order references and paper/ print),
 :func:`order_chain` (one chain of degrees 1 … N; ``full=True`` for the curve's settings
-with SQP and network starts) and :func:`order_bound` (the general form).
+with SQP and network starts) and :func:`order_bound` (the general form).  Every point is
+a verified feasible design, so the curve is a sequence of upper bounds; no lower bound
+is claimed.
 
-For n = 1, 2, … the convex method (:func:`synth.design.convex.optimize_convex`'s
-machinery) is run from the best design of degree n − 1 multiplied by a cancelling factor
-(s + a ω_s)/(s + a ω_s), a ∈ {1/2, 2} — the same admittance, written with degree-n
-coefficients, hence an admissible start that is always run to convergence — and from
-restarts that cover the closure of the PR set (:mod:`synth.design.convex.starts`: the
-small networks, whose admittances carry the boundary structures — poles and zeros at the
-origin and at infinity —, seeded random PR starts, the damper), and for n ≥ 2 from the
-optimised SC-2 … SC-4 admittances and the SQP SC-5 result.  Because a run never
-increases J_f, the curve is non-increasing by construction (checked).
-
-What the curve is, and is not.  Every point is a *verified feasible design*: PR by the
-exact test, stable by closed-loop eigenvalues on every model, J_f evaluated by the
-criteria module.  So J*(n) (the true optimum over degree ≤ n) satisfies J*(n) ≤ curve(n):
-**the curve is a sequence of upper bounds** on the best achievable J_f, not the optimum
-itself, since each run converges to a stationary point of an alternating scheme.  It
-"saturates" at the first n after which the relative improvement stays below
-``saturation_tol``.
-
-Lower bounds (an open question; none is claimed).  A frequency-by-frequency bound that
-uses only Re Y(jω) ≥ 0 is trivial — a large admittance makes 1 + jωYG large at any single
-frequency — and stability is what binds.  The classical analytic route does not close
-either: for a right-half-plane zero z of sG and a stabilising PR Y, S = 1/(1 + sYG)
-satisfies S(z) = 1 and the Poisson integral ∫ log|S(jω)| P_z(ω) dω ≥ 0, so |S| small in
-the design band must be paid for by |S| > 1 elsewhere; but passivity only confines
-L(jω) = jωG(jω)Y(jω) to the half-plane {jωG·y : Re y ≥ 0}, which contains −1 wherever
-Re(jωG(jω)) ≤ 0, and there |S| is unbounded, so the integral constrains nothing unless
-Re(jωG) > 0 outside the band for that model — not the case for a plant with an unstable
-or lightly damped steer mode.  We therefore state plainly: **the order-n curve is a
-sequence of upper bounds** (verified designs), with no certificate of optimality.
-
-Why SQP stays the method for J_t.  J_f is a maximum of moduli |W D|/|ψ| with ψ affine in
-the admittance coefficients, so one linearisation per step gives second-order cones and
-the whole iteration is convex.  J_t is a maximum over eigenvalue angles of the closed
-loop, a non-smooth function of the compensator through the roots of a·D + s·N·b, and has
-no such structure.  The convex route would be the sector condition "every mode with
-Im λ > 4 lies in the cone |Im λ| ≤ t·(−Re λ)" as an LMI (Chilali–Gahinet) in a Lyapunov
-certificate X for a *given* closed-loop matrix; it is bilinear in (X, compensator), so
-path-following would linearise it per trim with a certificate of the full closed-loop
-size.  On the shipped plant (23 states) and a biquadratic (2 states) that is, per step,
-560 coupled LMIs of size 2·25 = 50 with 560 · 325 = 182,000 Lyapunov unknowns — against
-a J_f step with 3 + 3 coefficients and ~100 active cones —, and the 4 rad/s threshold
-and the exemption of the slow real modes (capsize) make the constrained set change
-discontinuously as modes cross them, which no fixed LMI expresses.  SQP on 1–5
-parameters with analytic eigenvalue gradients handles both directly, which is why the
-convex machinery is used for J_f only and J_t stays with :mod:`synth.design.sqp`.
+How it works: ``docs/design_notes.md``, "The order-n curve, and why SQP stays the method for J_t".
 """
 
 from __future__ import annotations
@@ -63,6 +21,10 @@ import numpy as np
 
 from synth.design.convex.families import pr_family
 from synth.design.convex.iterative import ConvexSettings, problem_for
+from synth.design.convex.optimize import (
+    best_of_runs, damper_scan, generated_starts, optimize_convex, sqp_warm_start,
+)
+from synth.design.convex.starts import as_admittance, embed, mcmillan_degree
 from synth.design.problem import as_problem
 from synth.errors import InfeasibleError, ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid
@@ -74,12 +36,12 @@ __all__ = ["OrderCurve", "order_best", "order_bound", "order_chain", "pad_with_f
 #: same chain of degrees 1 … N, without the SQP SC-5 and SC-2 … SC-4 starts (minutes of
 #: SQP on the shipped plant), with 2 generated starts per degree and only the best of them
 #: after screening run on (the continuation starts always run to convergence).
-#: It also keeps the method's former start selection and PR approximation (no extra
-#: notch/random slots, λ = 1: see :func:`synth.design.convex.generated_starts` and
-#: :class:`~synth.design.convex.ConvexSettings` ``pr_balance``): with both, the chain
-#: on the shipped plant ends lower at degrees 3 … 6 (J_f 20.92, 20.61, 20.43, 20.42
-#: against 21.53, 21.53, 21.53, 20.42) but costs twice the CPU time (93 … 104 s against
-#: 46 s, load 9 … 11), beyond the 60 s target of degree 6; the curve (``--curve``) uses both.
+#: It also uses the simpler start selection and PR approximation (no extra notch/random
+#: slots, λ = 1: see :func:`synth.design.convex.optimize.generated_starts` and
+#: :class:`~synth.design.convex.ConvexSettings` ``pr_balance``): with both, the chain on
+#: the shipped plant ends lower at degrees 3 … 6 but costs about twice the time, beyond
+#: the 60 s target of degree 6 (benchmarks/bench_convex.py); the curve (``--curve``) uses
+#: both.
 DIRECT = {"sqp": None, "network_optima": (), "restarts": 1, "keep": 1,
           "pr_balance": "unit", "extra_classes": False}
 
@@ -123,22 +85,17 @@ def order_bound(grid: ModelGrid, fr: FrequencyResponseSet, orders: Iterable[int]
     ``network_optima`` (SC-2 … SC-4 by the convex fixed-structure method, itself
     warm-started from SQP unless ``sqp`` is None) and an SQP SC-5 result (``sqp``: a
     given result; "auto" or "run" computes it with :mod:`synth.design.sqp`'s default
-    starts, which include the SQP optima of the nine 3-element networks (about 90 s CPU
-    on the shipped plant); "hand" from SC-5's hand start alone; None skips it); plus
+    starts, which include the SQP optima of the nine 3-element networks (minutes on the
+    shipped plant); "hand" from SC-5's hand start alone; None skips it); plus
     ``restarts`` + 1
-    screened generated starts (:func:`synth.design.convex.generated_starts`: damper,
+    screened generated starts (:func:`synth.design.convex.optimize.generated_starts`: damper,
     small networks with their boundary structures, random PR starts), of which the
     ``keep`` best after screening run to convergence besides the forced ones.
     ``pr_balance``: if given, replaces ``settings.pr_balance`` (:data:`DIRECT`: "unit").
     ``extra_classes``: the extra notch/random start slots of
-    :func:`~synth.design.convex.generated_starts` at degrees 1 and 2 (above, degree
+    :func:`~synth.design.convex.optimize.generated_starts` at degrees 1 and 2 (above, degree
     n − 1's optimum carries its basin).
     """
-    from synth.design.convex import (
-        best_of_runs, damper_scan, generated_starts, optimize_convex, sqp_warm_start,
-    )
-    from synth.design.convex.starts import as_admittance, embed, mcmillan_degree
-
     settings = settings or ConvexSettings()
     # keep 4 after screening besides the forced starts: a continuation start screens best
     # but can be stuck at the previous order's optimum, while another reaches a better basin

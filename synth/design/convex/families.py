@@ -27,9 +27,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from synth.errors import ParameterError
-from synth.networks import named_network
+from synth.networks import named_network, sc2_from_natural, sc3_from_natural, sc4_from_natural
 
-__all__ = ["Family", "pr_family", "network_family", "FAMILY_NAMES"]
+__all__ = ["DesignFamily", "Family", "pr_family", "network_family", "FAMILY_NAMES"]
 
 #: Fixed-structure families with a convex-per-block description.
 FAMILY_NAMES = ("SC-2", "SC-3", "SC-4")
@@ -45,7 +45,7 @@ def _none(m: int) -> Rows:
 
 
 @dataclass(frozen=True)
-class Family:
+class DesignFamily:
     """A searched set of admittances N/D with deg N, deg D ≤ ``degree``.
 
     ``name``: "PR" (all positive-real functions of the degree) or a network name.
@@ -161,7 +161,6 @@ def _shapes(name: str) -> list[tuple[float, ...]]:
 
 
 def _natural_values(name: str, omega_n: float, shape: tuple[float, ...]) -> dict[str, float]:
-    from synth.networks import sc2_from_natural, sc3_from_natural, sc4_from_natural
     if name == "SC-2":
         return sc2_from_natural(omega_n=omega_n, zeta=shape[0], k=1.0)
     if name == "SC-3":
@@ -169,14 +168,18 @@ def _natural_values(name: str, omega_n: float, shape: tuple[float, ...]) -> dict
     return sc4_from_natural(zeta1=shape[0], zeta2=shape[1], omega_n=omega_n, c1=1.0)
 
 
-def pr_family(degree: int) -> Family:
+#: Former name (kept: the module is importable); not :class:`topologies.Family`.
+Family = DesignFamily
+
+
+def pr_family(degree: int) -> DesignFamily:
     """All PR admittances N/D with deg N, deg D ≤ ``degree`` (McMillan degree ≤ degree)."""
     if not (isinstance(degree, int) and 0 <= degree <= 12):
         raise ParameterError(f"order must be an integer in 0 … 12, got {degree!r}")
-    return Family("PR", degree)
+    return DesignFamily("PR", degree)
 
 
-def network_family(name: str) -> Family:
+def network_family(name: str) -> DesignFamily:
     """The fixed-structure family of SC-2, SC-3 or SC-4 (degree 2)."""
     key = name.strip().upper().replace("_", "-")
     if key.startswith("SC") and not key.startswith("SC-"):
@@ -184,7 +187,7 @@ def network_family(name: str) -> Family:
     if key not in FAMILY_NAMES:
         raise ParameterError(f"the convex method supports the families {list(FAMILY_NAMES)} "
                              f"and --order N (all PR functions), not {name!r}")
-    return Family(key, 2)
+    return DesignFamily(key, 2)
 
 
 def _pad(p: np.ndarray, size: int) -> np.ndarray:

@@ -1,70 +1,11 @@
 """Iterative convex minimisation of J_f over a family of PR admittances Y = N/D.
 
-Problem.  With ψ(jω) = D(jω) + jω G(jω) N(jω) (so 1 + jωYG = ψ/D) and the weight
-W = max(|P11|, γ) of every (model, design frequency) pair p,
+Each step solves a second-order-cone program on an inner approximation of the J_f
+constraints around the current iterate, with PR, stability and a trust region, so the
+iterates stay feasible and J_f never increases; accepted iterates are checked by the exact
+PR test and by closed-loop eigenvalues.
 
-    J_f = max_p W_p |D_p| / |ψ_p|,
-
-and J_f ≤ J ⇔ |ψ_p| ≥ W_p|D_p|/J for all pairs: reverse-convex constraints in (N, D).
-
-Linearisation (an inner approximation).  Around the iterate x_k = (N_k, D_k),
-Cauchy–Schwarz gives L_p := Re(conj(ψ_k,p) ψ_p)/|ψ_k,p| ≤ |ψ_p|, with equality at x_k,
-and L_p is linear in the coefficients.  With r_k = 1/J_k every step solves
-
-    maximise τ  s.t.  L_p ≥ r_k W_p (t_p + τ |D_k,p|),   t_p ≥ |D_p|   (second-order cones)
-
-on its active pairs, plus PR, stability and a trust region.  Any feasible point has
-|ψ_p|/(W_p|D_p|) ≥ r_k(1 + τ|D_k,p|/|D_p|), so τ ≥ 0 never increases J_f, and x_k itself is
-feasible with τ = 0: the iterates are feasible for the true problem and J_f is monotone.
-Rows are divided by r_k W_p |D_k,p|, so every row's value is about 1.
-
-Step kinds (``ConvexSettings.steps``):
-
-* ``"joint"`` (default): N and D together.  PR, Re[N conj D] ≥ 0, is bilinear; with
-  S = N + λD and Δ = N − λD (any λ > 0: 4λ Re[N conj D] = |S|² − |Δ|²) it reads
-  |S|² ≥ |Δ|², and replacing the convex |S|² by its
-  tangent 2Re(conj(S_k)S) − |S_k|² (a global under-estimator) gives the inner
-  approximation ℓ(ω) − |Δ(jω)|² ≥ 0 ∀ω — by a Schur complement the 3×3 polynomial matrix
-  [[ℓ, Δ_e, Δ_o], [Δ_e, 1, 0], [Δ_o, 0, 1]] ⪰ 0 on ℝ (Δ_e, Δ_o the real and imaginary
-  parts of Δ(jω)), exactly a Gram LMI of size n+3 (ℓ − Δ_e² − Δ_o² = zᵀRz, R ⪰ 0).  D is kept strictly
-  Hurwitz by Re(D/D_k) ≥ ε on the stability grid (same winding argument as below) and
-  fixed in scale by Σ d_i = Σ d_k,i.  The tangent's error is |δN + λδD|² per frequency
-  (δ: the step), which a step must fit under 4λ Re[N conj D]; for steps that move N
-  and D together (δN ≈ Y_k δD) that is smallest at λ = |Y_k|, so λ is set every step to
-  the geometric mean of |Y_k(jω)| over the design band (``pr_balance="admittance"``).
-  With λ = 1 (``"unit"``, the former rule) and D normalised to unit size, N carries the
-  admittance's physical size (≈ 8 N·m·s/rad on both plants) and the allowed steps shrink
-  by a factor of about (|Y| + 1)²/(4|Y|) ≈ 2.6: along the PR boundary (where J_f's
-  optima of degree 2 lie) the run crawls — on the 560-trim synthetic plant from the
-  polished p(k,s(c,b)) start 39 steps to J_f 25.33 (18 with the balanced λ).
-* ``"alternate"``: Y-steps (D fixed: |D_p| constant, PR an LMI in N, see
-  :mod:`synth.design.convex.sos`) alternating with 1/Y-steps (N fixed: PR an LMI in D —
-  the impedance side).
-
-Stability.  The closed-loop characteristic polynomial is χ = a·ψ, a = det(sI − A) common to
-all designs.  If Re(ψ/ψ_k) > 0 on the whole imaginary axis, χ and χ_k have the same winding
-number, i.e. the same number of right-half-plane roots.  Every step imposes
-Re(ψ/ψ_k) ≥ ε (``stability_margin``) on a wide frequency grid (``stability_band``) for
-every model, by constraint generation; because a grid is not a proof, every accepted iterate
-is also checked by closed-loop eigenvalues (:func:`synth.design.criteria.stability`).
-
-Constraint generation.  A step is solved on active pairs (the ``initial_active`` worst at
-x_k plus the previous step's binding ones); the linearised rows are then evaluated at the
-solution for all 56,000 performance pairs and all stability pairs (polynomials evaluated
-once per frequency, broadcast over models), the ``add_per_round`` most violated are added,
-and the step is re-solved until no row is violated by more than ``feasibility_tol``.  The
-cvxpy problems have fixed-size Parameters (``capacity`` rows; unused rows are trivially
-satisfied), so each is compiled once (DPP) and re-solved by Clarabel.
-
-Acceptance and stopping.  A solution x* is accepted when it is PR (the exact test
-:func:`synth.pr.is_positive_real`), stable by eigenvalues and J_f(x*) ≤ J_f(x_k); otherwise
-the step is halved, x_k + α(x* − x_k), α = ½, ¼, … (``max_halvings``), and the trust
-region (‖x − x_k‖_∞ ≤ ρ‖x_k‖_∞ in frequency-scaled coefficients) shrinks.  The run stops
-when ``patience`` consecutive steps improve J_f by less than ``rel_tol`` in total
-(relative), after ``max_steps`` steps, or after ``time_limit`` seconds.
-
-Frequency scaling.  All coefficients are handled in ŝ = s/ω_s (ω_s the geometric mean of
-the design band) so that they are of comparable size; results are returned in s.
+How it works: ``docs/design_notes.md``, "The convex method: one step and one run".
 """
 
 from __future__ import annotations
@@ -77,7 +18,7 @@ from typing import Any
 import cvxpy as cp
 import numpy as np
 
-from synth.design.convex.families import Family
+from synth.design.convex.families import DesignFamily
 from synth.design.convex.sos import even_part_matrix, nonnegative_polynomial_constraints
 from synth.design.convex.starts import StabilityScreen
 from synth.design.criteria import stability
@@ -228,7 +169,7 @@ class Problem:
             return self.perf.weight * np.abs(Dv)[None, :] / np.abs(psi)
 
 
-def problem_for(grid: ModelGrid, fr: FrequencyResponseSet, family: Family,
+def problem_for(grid: ModelGrid, fr: FrequencyResponseSet, family: DesignFamily,
                 gamma: float | None = None, road: str | None = None,
                 settings: "ConvexSettings | None" = None,
                 rule: StabilityRule | None = None) -> Problem:
@@ -336,7 +277,7 @@ class StepModel:
     t ≥ |W d| (cones), Bn n + Bd d ≥ ε (stability), Hd d ≥ ε (Hurwitz; joint only).
     """
 
-    def __init__(self, kind: str, family: Family, settings: ConvexSettings,
+    def __init__(self, kind: str, family: DesignFamily, settings: ConvexSettings,
                  stab_powers: np.ndarray, block_size: int = 0):
         m, K, Ks = family.size, settings.capacity, settings.stability_capacity
         self.kind, self.K, self.Ks, self.m = kind, K, Ks, m
@@ -413,7 +354,7 @@ class StepModel:
                 Q[:m, m] == Re[:m] @ delta, Q[:m, m + 1] == Im[:m] @ delta,
                 Q[m, m] == 1, Q[m + 1, m + 1] == 1, Q[m, m + 1] == 0]
 
-    def _family(self, kind: str, family: Family, n: cp.Variable, d: cp.Variable) -> list:
+    def _family(self, kind: str, family: DesignFamily, n: cp.Variable, d: cp.Variable) -> list:
         """Fixed-structure relations, linear in the free block (Y- and 1/Y-steps only)."""
         self.fam: dict[str, cp.Parameter] = {}
         if not family.fixed_structure:
@@ -492,7 +433,7 @@ def _worst(v: np.ndarray, count: int) -> np.ndarray:
     return np.argpartition(-v, count - 1)[:count]
 
 
-def solve_step(model: StepModel, prob: Problem, lin: Linearisation, family: Family,
+def solve_step(model: StepModel, prob: Problem, lin: Linearisation, family: DesignFamily,
                active: np.ndarray, active_s: np.ndarray, radius: float,
                settings: ConvexSettings) -> tuple[tuple | None, float, int, np.ndarray, np.ndarray]:
     """One step by constraint generation; returns ((n, d, τ) or None, solver seconds,
@@ -541,7 +482,7 @@ def solve_step(model: StepModel, prob: Problem, lin: Linearisation, family: Fami
     return sol, solve_s, rounds, keep, keep_s
 
 
-def _set_pr_parameters(model: StepModel, lin: Linearisation, family: Family) -> None:
+def _set_pr_parameters(model: StepModel, lin: Linearisation, family: DesignFamily) -> None:
     m = model.m
     if model.kind == "block":
         return
@@ -574,7 +515,7 @@ def _hurwitz_rows(model: StepModel, lin: Linearisation) -> np.ndarray:
 
 
 # ---------------------------------------------------------------------------- the run
-def run_convex(grid: ModelGrid, fr: FrequencyResponseSet, family: Family,
+def run_convex(grid: ModelGrid, fr: FrequencyResponseSet, family: DesignFamily,
                start: tuple[np.ndarray, np.ndarray], gamma: float | None = None,
                road: str | None = None, settings: ConvexSettings | None = None,
                problem: Problem | None = None, rule: StabilityRule | None = None) -> ConvexRun:
@@ -642,7 +583,7 @@ def run_convex(grid: ModelGrid, fr: FrequencyResponseSet, family: Family,
     return run
 
 
-def screen_starts(grid: ModelGrid, prob: Problem, family: Family,
+def screen_starts(grid: ModelGrid, prob: Problem, family: DesignFamily,
                   starts: list[tuple[np.ndarray, np.ndarray]], count: int
                   ) -> list[tuple[np.ndarray, np.ndarray]]:
     """Up to ``count`` admissible starts (PR, in the family, stable), spread evenly over the

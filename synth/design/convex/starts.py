@@ -1,33 +1,11 @@
 """Start generation and screening for the convex J_f design (restarts over the PR closure).
 
-The iterative method is local: each run converges to a stationary point of its scheme, and
-which one depends on the start.  Optima of small networks often sit on the *boundary* of
-the PR set — a pole at the origin (spring in parallel, d₀ = 0), a zero at the origin
-(series spring, a₀ = 0), a pole at infinity (inerter in parallel, deg N > deg D) — which
-interior starts (a damper padded with cancelling factors) do not reach.  This module
-produces candidate starts that cover the closure of the PR set of degree ≤ n:
+:func:`network_starts` (small networks: the boundary structures of the PR set),
+:func:`random_pr_starts` (seeded sums of PR terms), :func:`embed` (a start written in a
+higher degree), :func:`polish_network_starts` (the small networks' own optima) and
+:func:`pick_starts` (cheap, diverse screening).
 
-* :func:`network_starts` — every passive network of up to three elements with at least
-  one damper (:data:`SMALL_NETWORKS`), at spread corner frequencies; their admittances are
-  exactly the boundary structures above, and their McMillan degree is at most 2;
-* :func:`random_pr_starts` — seeded random sums of PR terms (c, k/s, b·s, r·s/(s + p),
-  r/(s + p) and series spring–damper–inerter resonances k·s/(s² + 2ζω s + ω²)), each term
-  PR, hence the sum PR, with any mix of real and complex poles;
-* :func:`embed` — a lower-degree start written in degree n, either as is (zero-padded:
-  a boundary point) or with cancelling factors (s + a ω_s)/(s + a ω_s) (an interior point).
-
-:func:`polish_network_starts` optimises the small networks' element values (batched J_f,
-a compass search in log values, stability on sentinel trims that grow by constraint
-generation, every result checked on the whole grid): their optima are the starts that
-reach the basins next to the boundary structures.
-
-:func:`pick_starts` screens candidates cheaply and keeps them diverse: J_f of every
-candidate in one batched call (:func:`synth.design.criteria.jf_from_response`), then,
-group by group (one group per network structure / source) in order of the groups' best
-J_f, the candidates of a group are checked by the exact PR test and by closed-loop
-eigenvalues in increasing J_f, and the first admissible one is kept.  Eigenvalues (the
-expensive part, ~0.1 s per design on the 560-trim plant) are computed only until
-``count`` starts are found.
+How it works: ``docs/design_notes.md``, "Starts of the convex method".
 """
 
 from __future__ import annotations
@@ -43,6 +21,8 @@ from synth.design.problem import as_problem
 from synth.design.stability_rule import StabilityRule
 from synth.errors import ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid
+from synth.networks import Network, parse
+from synth.networks.compiled import CompiledAdmittance
 from synth.pr import is_positive_real
 
 __all__ = ["Start", "StabilityScreen", "SMALL_NETWORKS", "CORNERS", "SIZES", "network_starts", "random_pr_starts", "embed",
@@ -81,7 +61,6 @@ def as_admittance(start: object) -> tuple[np.ndarray, np.ndarray]:
     """A caller's start as (num, den): a (num, den) pair of coefficient sequences, or a
     (network, values) pair — a network string or :class:`~synth.networks.Network` and a
     mapping of element values (k N·m/rad, c N·m·s/rad, b kg·m²)."""
-    from synth.networks import Network, parse
     try:
         first, second = start            # type: ignore[misc]
     except (TypeError, ValueError):
@@ -142,7 +121,6 @@ def network_starts(degree: int, scale: float, omega_s: float,
     (a screened optimum of the network).  Networks of McMillan degree above ``degree`` are
     skipped.  Each is zero-padded (its boundary structure is kept).
     """
-    from synth.networks import parse
     if not scale > 0 or not omega_s > 0:
         raise ParameterError("network starts need a positive damper scale and frequency")
     out = []
@@ -172,7 +150,6 @@ def batched_admittance(net, vals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(num, den) of a series-parallel network for every row of ``vals`` (n_vec, n_elem;
     positive element values in ``net.element_names`` order), rows highest power first, den
     monic: :meth:`synth.networks.compiled.CompiledAdmittance.batch` on the log values."""
-    from synth.networks.compiled import CompiledAdmittance
     return CompiledAdmittance(net).batch(np.log(np.asarray(vals, float)))
 
 
@@ -365,7 +342,6 @@ def polish_network_starts(grid: ModelGrid, fr: FrequencyResponseSet,
     lowest J_f are searched from that member.  Returns (starts, log) with log {"networks", "evaluations",
     "eigenvalue_checks" {"pre", "full"}, "admissible"}; labels give the polished J_f.
     """
-    from synth.networks import parse
     log: dict = {"networks": 0, "evaluations": 0, "admissible": 0}
     with_values = [c for c in candidates if c.network is not None and c.values is not None]
     if not with_values or count <= 0:

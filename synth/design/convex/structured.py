@@ -31,7 +31,7 @@ from typing import Callable
 
 import numpy as np
 
-from synth.design.convex.families import Family
+from synth.design.convex.families import DesignFamily
 from synth.design.convex.iterative import (
     ConvexRun, ConvexSettings, Problem, StepModel, StepRecord, _admissible, _scale, _worst,
     linearise, solve_step,
@@ -112,7 +112,7 @@ def affine_maps(structure: Structure, theta: np.ndarray, block: tuple[int, ...],
     return Tn, tn, Td, td
 
 
-def run_structured(grid, fr, family: Family, start: tuple[np.ndarray, np.ndarray],
+def run_structured(grid, fr, family: DesignFamily, start: tuple[np.ndarray, np.ndarray],
                    prob: Problem, settings: ConvexSettings) -> ConvexRun:
     """Block-affine convex steps over a fixed structure from ``start`` = (num, den)."""
     structure = STRUCTURES.get(family.name)

@@ -19,10 +19,12 @@ import numpy as np  # noqa: E402
 
 from synth.design.convex import optimize_convex, order_best  # noqa: E402
 from synth.design.convex.starts import mcmillan_degree  # noqa: E402
+from synth.design.criteria import evaluate_admittance
 from synth.design.parameterisation import design_target  # noqa: E402
 from synth.errors import SynthError  # noqa: E402
 from synth.paper.context import PaperContext, json_safe  # noqa: E402
 from synth.paper.tables import Table, fmt  # noqa: E402
+from synth.pr import is_positive_real
 
 TITLE = "Convex design: SC-5 and the order-n curve"
 
@@ -95,8 +97,6 @@ def recheck_curve(ctx: PaperContext, points: list[dict]) -> dict:
     """Each order-n point re-checked here, independently of the convex run's own
     verification: PR by the exact test (:func:`synth.pr.is_positive_real`), stability and
     J_f re-evaluated on the whole grid by :func:`synth.design.criteria.evaluate_admittance`."""
-    from synth.design.criteria import evaluate_admittance
-    from synth.pr import is_positive_real
 
     pr, stable, rel = 0, 0, []
     for p in points:

@@ -1,6 +1,6 @@
 """Section "Hand designs": Table 2 and the analogues of Figs 12–18.
 
-The designs are the spec's nominal damper (SC-1), the study's SC-3 lead network and SC-4
+The designs are the study's nominal damper (SC-1), the study's SC-3 lead network and SC-4
 notch network (:data:`synth.networks.HAND_DESIGNS`), evaluated on our plant.
 """
 

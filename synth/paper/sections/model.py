@@ -11,8 +11,11 @@ from __future__ import annotations
 
 from dataclasses import asdict
 
+from synth.calibration import parameter_set as ps
+from synth.calibration.report import build_report
 from synth.paper.context import PaperContext, json_safe
 from synth.paper.tables import Table, fmt
+from synth.plant.synthetic import SyntheticParameters
 
 TITLE = "The model: parameters, provenance and calibration"
 
@@ -32,9 +35,6 @@ def _plant_paragraph(ctx: PaperContext) -> str:
 
 
 def _shipped(ctx: PaperContext) -> str:
-    from synth.calibration import parameter_set as ps
-    from synth.calibration.report import build_report
-
     layout = ps.load_layout()
     counts = ps.status_counts(layout)
     rows = []
@@ -78,7 +78,6 @@ def _shipped(ctx: PaperContext) -> str:
 def _not_calibrated(ctx: PaperContext) -> str:
     rows: list[list] = []
     if ctx.plant["kind"] == "synthetic":
-        from synth.plant.synthetic import SyntheticParameters
         rows = [[f"`{k}`", float(v), "synthetic", "synth.plant.synthetic (test fixture)"]
                 for k, v in asdict(SyntheticParameters()).items()]
     table1 = Table("table1_parameters", "Table 1: parameters of the plant",

@@ -8,7 +8,7 @@ from synth.paper.tables import fmt
 
 TITLE = "The machine's steering modes (Figs 5–10)"
 
-#: The study's published characteristics of its machine, as the spec states them
+#: The study's published characteristics of its machine, as ``docs/problem.md`` states them
 #: (quoted for comparison, never used in a computation).
 STUDY = {"wobble_frequency_min": 47.0, "wobble_frequency_max": 57.0, "wobble_onset_speed": 25.0,
          "weave_frequency_low": 10.0, "weave_frequency_high": 28.0,

@@ -15,10 +15,16 @@ import json
 
 import numpy as np
 
+from synth.design import evaluate_admittance
 from synth.errors import NotPositiveRealError, SynthError
+from synth.lti import DESIGN_LOG10_RANGE
+from synth.netlist import to_json_netlist
 from synth.networks import SeriesParallelNetwork
 from synth.paper.context import PaperContext, json_safe
 from synth.paper.tables import Table, fmt
+from synth.realize import realize as plain
+from synth.realize.reduce import band_grid
+from synth.realize.result import verify
 
 TITLE = "Realised networks: drawings and netlists"
 
@@ -67,8 +73,6 @@ def drawable(network, element_count: int) -> bool:
 
 def design_band() -> tuple[float, float]:
     """The J_f design band (rad/s), where the reduction must not change the admittance."""
-    from synth.lti import DESIGN_LOG10_RANGE
-
     return 10.0 ** DESIGN_LOG10_RANGE[0], 10.0 ** DESIGN_LOG10_RANGE[1]
 
 
@@ -80,8 +84,6 @@ def realise(num, den, full: bool, reduce: float | None = REDUCE_TOL):
     (None: none).
     """
     from functools import partial
-
-    from synth.realize import realize as plain
 
     realize = partial(plain, reduce=reduce, band=design_band() if reduce else None)
     found, errors, counts = [], [], {}
@@ -106,8 +108,6 @@ def realise(num, den, full: bool, reduce: float | None = REDUCE_TOL):
 def plant_effect(ctx: PaperContext, r, num, den) -> dict:
     """J_f (and stability) on the plant of the original optimum and of the target the
     network realises (the reduced one, or the original again when nothing was reduced)."""
-    from synth.design import evaluate_admittance
-
     out = {}
     for label, (n, d) in (("original", (num, den)), ("realised", r.target)):
         res = evaluate_admittance(np.asarray(n, float), np.asarray(d, float), None,
@@ -130,15 +130,12 @@ def _error_vs_original(r, num, den) -> float | None:
         return r.original_error_band
     if r.network is None:
         return None
-    from synth.realize.reduce import band_grid
-    from synth.realize.result import verify
 
     return verify(r.network, r.values, num, den, omega=band_grid(design_band()))
 
 
 def run(ctx: PaperContext) -> str:
     from synth.draw import draw_network
-    from synth.netlist import to_json_netlist
 
     ctx.networks_dir.mkdir(parents=True, exist_ok=True)
     rows, numbers, parts = [], {}, []

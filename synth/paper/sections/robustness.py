@@ -10,17 +10,20 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from synth.calibration.parameter_set import parameters_of  # noqa: E402
 from synth.design.robustness import (  # noqa: E402
     damping_sensitivities, plant_parameter_sensitivities, stable_ranges,
 )
+from synth.errors import SynthError  # noqa: E402
+from synth.paper.context import PaperContext, json_safe  # noqa: E402
+from synth.paper.tables import Table, fmt  # noqa: E402
+from synth.plant.perturb import read, trim_builder  # noqa: E402
+from synth.plant.synthetic import SyntheticParameters, synthetic_grid  # noqa: E402
 
 #: Stable ranges are searched up to this factor either side of the design value.
 LIMIT_FACTOR = 1e4
 #: Relative parameter change of the damping sensitivities (the study's 0.01 %).
 REL_CHANGE = 1e-4
-from synth.errors import SynthError  # noqa: E402
-from synth.paper.context import PaperContext, json_safe  # noqa: E402
-from synth.paper.tables import Table, fmt  # noqa: E402
 
 TITLE = "Robustness (Table 5, Figs 24, 29 and 30)"
 
@@ -140,8 +143,6 @@ def _front_end_builder(ctx: PaperContext, roll: float, speed: float):
     from functools import lru_cache
 
     if ctx.plant["kind"] == "shipped":
-        from synth.calibration.parameter_set import parameters_of
-        from synth.plant.perturb import read, trim_builder
         params = parameters_of()
         labels = FRONT_END
         base = {n: read(params, n) for n in labels}
@@ -149,7 +150,6 @@ def _front_end_builder(ctx: PaperContext, roll: float, speed: float):
     elif ctx.plant["kind"] == "synthetic":
         from dataclasses import asdict
 
-        from synth.plant.synthetic import SyntheticParameters, synthetic_grid
         labels = SYNTHETIC_FRONT_END
         base = {n: asdict(SyntheticParameters())[n] for n in labels}
         raw = lambda p: synthetic_grid((roll,), (speed,), SyntheticParameters(**p))  # noqa: E731

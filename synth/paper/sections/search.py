@@ -13,6 +13,9 @@ from pathlib import Path
 
 from synth.paper.context import PaperContext, json_safe
 from synth.paper.tables import Table, fmt
+from synth.search import SearchSpec, build_report, run_search
+from synth.search.report import plot_j_against_elements
+from synth.search.store import Scope
 
 TITLE = "Topology search"
 
@@ -25,8 +28,6 @@ BEAT_RTOL = 1e-4
 def _redraw_with_this_runs_references(report: dict, refs: dict, ctx: PaperContext) -> None:
     """The search ran without references (they are this run's Table 4 and order-n curve):
     draw SC-1 … SC-5 and the curve onto its J-against-element-count plot."""
-    from synth.search.report import plot_j_against_elements
-    from synth.search.store import Scope
 
     curve = ctx.results.get("convex", {}).get("order_curve", {}).get("points", [])
     scope = Scope(**report["scope"])
@@ -37,8 +38,6 @@ def _redraw_with_this_runs_references(report: dict, refs: dict, ctx: PaperContex
 
 
 def run(ctx: PaperContext) -> str:
-    from synth.search import SearchSpec, build_report, run_search
-
     s = ctx.settings
     spec = SearchSpec(max_elements=s.search_max_elements, criterion="Jf",
                       n_starts=s.search_starts, max_iter=s.sqp_max_iter, seed=s.seed,

@@ -1,8 +1,8 @@
-"""Command-line entry points of the calibration: ``calibrate`` and ``plot``.
+"""``synth plant calibrate`` and ``synth plant plot``: the calibration's commands.
 
-The plant engineer's ``synth/cli/plant.py`` adds them under ``synth plant`` with
-``register_cli(sub)`` (``sub`` = the ``plant`` subparsers); ``python -m synth.calibration``
-offers the same commands stand-alone.
+:mod:`synth.cli.plant` adds them under ``synth plant`` with ``register_cli(sub)`` (``sub`` =
+the ``plant`` subparsers); ``python -m synth.calibration`` offers the same commands
+stand-alone.
 """
 
 from __future__ import annotations
@@ -10,7 +10,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from synth.cli import add_json_flag
+from synth.calibration import parameter_set as ps
+from synth.cli import add_json_flag, describe_failure, emit
+from synth.cli._paths import writable_dir
 
 PLOT_KINDS = ("root-locus-straight", "root-locus-roll", "damper", "spring", "inerter", "nyquist",
               "road-forcing", "all")
@@ -19,7 +21,7 @@ PLOT_KINDS = ("root-locus-straight", "root-locus-roll", "damper", "spring", "ine
 def register_cli(subparsers: argparse._SubParsersAction) -> None:
     """Add ``calibrate`` and ``plot`` to a subparsers object (``synth plant …``)."""
     cal = subparsers.add_parser(
-        "calibrate", help="calibrate the gsxr1000 set to the spec's targets / write its report",
+        "calibrate", help="calibrate the gsxr1000 machine to the study's results / write its report",
         description="Fit the estimated values of synth/data/gsxr1000_params.json to the published "
                     "characteristics (spec) and write the calibration report (Markdown + JSON).",
         epilog="examples:\n  synth plant calibrate --report\n  synth plant calibrate --max-evaluations 30",
@@ -50,10 +52,7 @@ def register_cli(subparsers: argparse._SubParsersAction) -> None:
 
 
 def calibrate_command(args: argparse.Namespace) -> dict:
-    from synth.calibration import parameter_set as ps
     from synth.calibration.report import DEFAULT_OUTPUT, build_report, write_report
-
-    from synth.cli._paths import writable_dir
 
     output = writable_dir(Path(args.output) if args.output else DEFAULT_OUTPUT)
     summary: dict = {}
@@ -104,8 +103,6 @@ def calibrate_command(args: argparse.Namespace) -> dict:
 def plot_command(args: argparse.Namespace) -> dict | None:
     from synth.calibration.plots import make_plots
 
-    from synth.cli._paths import writable_dir
-
     paths = make_plots(args.kind, writable_dir(args.output))
     if args.json:
         return {"files": [str(p) for p in paths]}
@@ -117,8 +114,6 @@ def plot_command(args: argparse.Namespace) -> dict | None:
 def main(argv=None) -> int:
     """``python -m synth.calibration [calibrate] [--report] …`` / ``plot KIND``."""
     import sys
-
-    from synth.cli import describe_failure, emit
 
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv
