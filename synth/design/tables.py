@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import Sequence
 
 from synth.design.parameterisation import SC5_COEFFICIENTS
+from synth.design.problem import DesignProblem, as_problem
 from synth.design.sqp import optimize_network
 from synth.lti import FrequencyResponseSet, ModelGrid
 
@@ -19,19 +20,20 @@ STUDY_NETWORKS = ("SC-1", "SC-2", "SC-3", "SC-4", "SC-5")
 TABLE_OF = {"Jt": "Table 3 (J_t optimisation)", "Jf": "Table 4 (J_f optimisation)"}
 
 
-def study_tables(grid: ModelGrid, fr: FrequencyResponseSet,
+def study_tables(plant: "DesignProblem | ModelGrid", fr: FrequencyResponseSet | None = None,
                  criteria: Sequence[str] = ("Jt", "Jf"),
                  networks: Sequence[str] = STUDY_NETWORKS, n_random: int = 4, seed: int = 0,
                  max_iter: int = 100) -> list[dict]:
     """Optimise each network on each criterion; one row per (criterion, network).
 
     SC-5 starts (among others) from this run's SC-2 … SC-4 optima, so its row is never
-    worse than theirs."""
+    worse than theirs.  ``plant``: a DesignProblem, or a ModelGrid with its ``fr``."""
+    design = as_problem(plant, fr)
     rows = []
     for criterion in criteria:
         done = {}                      # SC-5 starts from the optimised SC-2 … SC-4 rows
         for name in networks:
-            res = optimize_network(name, grid, fr, criterion, n_random=n_random, seed=seed,
+            res = optimize_network(name, design, criterion=criterion, n_random=n_random, seed=seed,
                                    max_iter=max_iter, raise_if_infeasible=False,
                                    boundary_results=done if name == "SC-5" else None)
             done[name] = res

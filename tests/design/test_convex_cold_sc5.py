@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from synth.design.problem import DesignProblem
 from synth.design.convex import ConvexSettings, optimize_convex
 from synth.design.convex.families import pr_family
 from synth.design.convex.iterative import problem_for, run_convex
@@ -67,8 +68,8 @@ def test_balanced_pr_approximation_moves_along_the_pr_boundary():
     runs = {}
     for balance in ("admittance", "unit"):
         settings = ConvexSettings(pr_balance=balance)
-        prob = problem_for(grid, fr, family, settings=settings)
-        runs[balance] = run_convex(grid, fr, family, start, settings=settings, problem=prob)
+        prob = problem_for(DesignProblem(grid, fr), family, settings=settings)
+        runs[balance] = run_convex(prob, family, start, settings=settings)
     sqp = optimize_network("SC-5", grid, fr, "Jf", n_random=0)
     for run in runs.values():
         assert run.J <= sqp.J * (1 + 1e-6)

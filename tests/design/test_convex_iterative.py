@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from synth.design.problem import DesignProblem
 from synth.design.closed_loop import closed_loop_eigenvalues
 from synth.design.convex import (
     ConvexSettings, best_damper, family_for, optimize_convex, order_bound,
@@ -86,7 +87,8 @@ def test_warm_start_is_never_worsened(grid, fr):
 def test_unstabilising_start_raises(grid, fr):
     family = pr_family(1)
     with pytest.raises(InfeasibleError, match="not admissible"):
-        run_convex(grid, fr, family, ([1e-3, 1e-3], [1.0, 1.0]), settings=FAST)
+        run_convex(problem_for(DesignProblem(grid, fr), family), family,
+                   ([1e-3, 1e-3], [1.0, 1.0]), settings=FAST)
 
 
 def test_non_pr_start_raises(grid, fr, damper):
@@ -94,7 +96,8 @@ def test_non_pr_start_raises(grid, fr, damper):
     num, den = c * np.array([1.0, 0.01 * w, w**2]), np.array([1.0, 0.01 * w, 4 * w**2])
     assert not is_positive_real(num, den).positive_real
     with pytest.raises(InfeasibleError, match="positive-real"):
-        run_convex(grid, fr, pr_family(2), (num, den), settings=FAST)
+        run_convex(problem_for(DesignProblem(grid, fr), pr_family(2)), pr_family(2), (num, den),
+                   settings=FAST)
 
 
 def test_jt_is_refused_and_unknown_networks_too(grid, fr):
@@ -112,7 +115,7 @@ def test_constraint_generation_ends_feasible_for_all_rows(grid, fr, damper, kind
     so the inner-approximation argument applies to the full problem, not the active set."""
     family = pr_family(2)
     settings = ConvexSettings()
-    prob = problem_for(grid, fr, family, settings=settings)
+    prob = problem_for(DesignProblem(grid, fr), family, settings=settings)
     num, den = family.damper_like(damper[0], prob.omega_s)
     n, d = _scale(num, prob.omega_s), _scale(den, prob.omega_s)
     n, d = n / np.abs(d).max(), d / np.abs(d).max()
@@ -199,10 +202,10 @@ def test_sqp_style_short_coefficients_are_accepted(grid, fr):
 def test_structured_start_outside_family_is_refused(grid, fr):
     from synth.design.convex.structured import run_structured
     fam = network_family("SC-4")
-    prob = problem_for(grid, fr, fam)
+    prob = problem_for(DesignProblem(grid, fr), fam)
     # a0 d2 ≠ a2 d0: a biquadratic that is not an SC-4 network
     with pytest.raises(InfeasibleError, match="not a member"):
-        run_structured(grid, fr, fam, ([10.0, 50.0, 1000.0], [1.0, 20.0, 625.0]), prob,
+        run_structured(prob, fam, ([10.0, 50.0, 1000.0], [1.0, 20.0, 625.0]),
                        FAST)
 
 
@@ -214,11 +217,11 @@ def test_a_run_failing_verification_gives_way_to_the_next(grid, fr, monkeypatch)
     real = convex.verified_result
     calls = []
 
-    def first_fails(family, grid_, fr_, run, *args):
+    def first_fails(family, design, run, *args):
         calls.append(run.J)
         if len(calls) == 1:
             raise InfeasibleError("internal error: the convex result is not stable (test)")
-        return real(family, grid_, fr_, run, *args)
+        return real(family, design, run, *args)
 
     monkeypatch.setattr(convex, "verified_result", first_fails)
     res = optimize_convex("SC-5", grid, fr, restarts=2, sqp=None,

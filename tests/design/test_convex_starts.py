@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from synth.design.problem import DesignProblem
 from synth.design.closed_loop import closed_loop_eigenvalues
 from synth.design.convex import ConvexSettings, damper_scan, optimize_convex
 from synth.design.convex.starts import (
@@ -142,7 +143,7 @@ def test_embed_keeps_the_admittance(padded):
 def test_pick_starts_keeps_one_admissible_start_per_group(grid, fr):
     cands = network_starts(2, 8.0, OMEGA_S) + random_pr_starts(2, 8.0, OMEGA_S, 6)
     cands.append(Start(np.array([0.0, 1e-3, 1e-3]), np.array([0.0, 1.0, 1.0]), "bad", "bad"))
-    picked, log = pick_starts(grid, fr, cands, 5)
+    picked, log = pick_starts(DesignProblem(grid, fr), cands, 5)
     assert 1 <= len(picked) <= 5 and log["admissible"] == len(picked)
     assert log["checked"] <= 20 * 5                     # the check budget
     pre = log["eigenvalue_checks"]                      # sentinel pre-check before full
@@ -233,7 +234,8 @@ def test_polished_network_starts_are_stable_and_no_worse_than_their_seed(wide_pl
     grid, fr = wide_plant
     c = damper_scan(grid, fr).c
     cands = network_starts(2, c, OMEGA_S, sizes=(0.5, 1.0, 2.0, 4.0))
-    polished, log = polish_network_starts(grid, fr, cands, 3, 2, OMEGA_S, networks=3)
+    polished, log = polish_network_starts(DesignProblem(grid, fr), cands, 3, 2, OMEGA_S,
+                                          networks=3)
     assert 1 <= len(polished) <= 3 and log["admissible"] == len(polished)
     assert log["eigenvalue_checks"]["pre"] > 0
     Js = []
@@ -259,7 +261,7 @@ def test_a_trim_failing_the_full_check_joins_the_sentinels(wide_plant):
     from synth.design.convex.iterative import _admissible, _scale, problem_for
     from synth.design.convex.starts import StabilityScreen
     grid, fr = wide_plant
-    prob = problem_for(grid, fr, pr_family(0))
+    prob = problem_for(DesignProblem(grid, fr), pr_family(0))
     unstable = [c for c in np.geomspace(0.05, 500, 60)
                 if not stability(grid, [c], [1.0]).stable]
     picked = None
@@ -272,6 +274,6 @@ def test_a_trim_failing_the_full_check_joins_the_sentinels(wide_plant):
         pytest.skip("every unstable damper fails on the two sentinels")
     object.__setattr__(prob, "screen", screen)
     n, d = _scale(np.array([picked]), prob.omega_s), _scale(np.array([1.0]), prob.omega_s)
-    assert not _admissible(grid, prob, n, d)[0] and screen.full == 1
+    assert not _admissible(prob, n, d)[0] and screen.full == 1
     assert screen.size == 3
-    assert not _admissible(grid, prob, n, d)[0] and screen.full == 1      # pre-check only
+    assert not _admissible(prob, n, d)[0] and screen.full == 1      # pre-check only

@@ -176,7 +176,7 @@ def test_sqp_convex_and_criteria_agree_on_admissibility(shipped):
     grid, fr = shipped
     sub = grid.subset(np.arange(0, len(grid), 20))
     family = pr_family(2)
-    prob = problem_for(sub, _subset_fr(fr, np.arange(0, len(grid), 20)), family)
+    prob = problem_for(DesignProblem(sub, _subset_fr(fr, np.arange(0, len(grid), 20))), family)
     target = design_target("SC-5")
     designs = list(_designs().items())[:3] + [
         ("SC-2 optimum", parse("s(k,c,b)").admittance({"k": 958.18, "c": 9.577, "b": 0.43576})),
@@ -192,7 +192,7 @@ def test_sqp_convex_and_criteria_agree_on_admissibility(shipped):
         sqp = bool(np.all(sqp_problem.stability_margins(z) + OPTIMISER_SLACK >= 0))
         lead = max(np.abs(num).max(), np.abs(den).max())
         n, d = _scale(num / lead, prob.omega_s), _scale(den / lead, prob.omega_s)
-        convex = _admissible(sub, prob, n / np.abs(d).max(), d / np.abs(d).max())[0]
+        convex = _admissible(prob, n / np.abs(d).max(), d / np.abs(d).max())[0]
         assert criteria == sqp == convex, name
         verdicts.add(criteria)
     assert verdicts == {True, False}

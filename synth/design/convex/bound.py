@@ -19,13 +19,13 @@ from typing import Any, Iterable, Sequence
 
 import numpy as np
 
-from synth.design.convex.families import pr_family
+from synth.design.convex.families import DesignFamily, pr_family
 from synth.design.convex.iterative import ConvexSettings, problem_for
 from synth.design.convex.optimize import (
     best_of_runs, damper_scan, generated_starts, optimize_convex, sqp_warm_start,
 )
 from synth.design.convex.starts import as_admittance, embed, mcmillan_degree
-from synth.design.problem import as_problem
+from synth.design.problem import DesignProblem, as_problem
 from synth.errors import InfeasibleError, ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid
 
@@ -105,10 +105,10 @@ def order_bound(grid: ModelGrid, fr: FrequencyResponseSet, orders: Iterable[int]
     wanted = sorted(set(int(n) for n in orders))
     if not wanted or wanted[0] < 1:
         raise InfeasibleError("orders must be positive integers")
-    grid = as_problem(grid, fr, gamma, road)    # the loop and bounds built once for all orders
-    fr, gamma, road = grid.fr, grid.gamma, grid.road
+    design = as_problem(grid, fr, gamma, road)  # the loop and bounds built once for all orders
+    fr = design.fr
     t0 = time.perf_counter()
-    scan = damper_scan(grid, fr, gamma, road)
+    scan = damper_scan(design)
     omega_s = float(np.sqrt(fr.omega.min() * fr.omega.max()))
     prev = (np.array([scan.c]), np.array([1.0])) if scan.stable else None
     extra = [as_admittance(s) for s in starts]
@@ -117,10 +117,9 @@ def order_bound(grid: ModelGrid, fr: FrequencyResponseSet, orders: Iterable[int]
     cache: dict = {"scan": scan}       # damper scan and polished networks, computed once
     for n in range(1, wanted[-1] + 1):
         family = pr_family(n)
-        prob = problem_for(grid, fr, family, gamma, road, settings)
+        prob = problem_for(design, family, settings)
         if n == 2:
-            extra += _network_optima(grid, fr, network_optima, sqp, gamma, road, notes,
-                                     optimize_convex, sqp_warm_start, family)
+            extra += _network_optima(design, network_optima, sqp, notes, family)
         forced = [] if prev is None else [pad_with_factor(*prev, a * omega_s)
                                           for a in (0.5, 2.0)]
         forced = [embed(a, b, n, omega_s, True) for a, b in forced]
@@ -128,12 +127,11 @@ def order_bound(grid: ModelGrid, fr: FrequencyResponseSet, orders: Iterable[int]
                    if mcmillan_degree(a, b) <= n]
         # the extra notch/random slots (see generated_starts) where the chain has no
         # better start: degrees 1 and 2; above, degree n − 1's optimum carries its basin
-        generated, tried = generated_starts(family, grid, fr, prob, gamma, road, restarts,
-                                            seed + n, cache,
+        generated, tried = generated_starts(family, design, prob, restarts, seed + n, cache,
                                             extra_classes=extra_classes and n <= 2)
         try:
-            res = best_of_runs(family, grid, fr, forced + generated, gamma, road, settings,
-                               prob, time.perf_counter(), always=len(forced))
+            res = best_of_runs(family, design, forced + generated, settings, prob,
+                               time.perf_counter(), always=len(forced))
         except InfeasibleError as exc:
             raise InfeasibleError(f"order {n}: no stabilising start ({exc}); tried "
                                   f"{len(forced)} continuation/given start(s) and {tried}"
@@ -247,22 +245,20 @@ def _better(a: dict, b: dict) -> dict:
     return b if key(b) < key(a) else a
 
 
-def _network_optima(grid, fr, names, sqp, gamma, road, notes, optimize_convex,
-                    sqp_warm_start, family) -> list[tuple[np.ndarray, np.ndarray]]:
+def _network_optima(design: DesignProblem, names: Sequence[str], sqp: Any, notes: list[str],
+                    family: DesignFamily) -> list[tuple[np.ndarray, np.ndarray]]:
     """Optimised admittances of fixed networks (convex, SQP-warm-started) and of SQP SC-5,
     as starts for degree ≥ 2; failures are noted, not raised (they are only starts)."""
     out = []
     for name in names:
         try:
-            r = optimize_convex(name, grid, fr, gamma=gamma, road=road,
-                                sqp=None if sqp is None else "auto")
+            r = optimize_convex(name, design, sqp=None if sqp is None else "auto")
         except InfeasibleError as exc:
             notes.append(f"start {name}: {exc}")
             continue
         out.append((r.numerator, r.denominator))
         notes.append(f"start {name} (convex, fixed structure): J_f = {r.J:.6g}")
-    info, sc5 = sqp_warm_start(family, grid, fr, "run" if sqp == "auto" else sqp, gamma,
-                               road)
+    info, sc5 = sqp_warm_start(family, design, "run" if sqp == "auto" else sqp)
     if info is not None:
         notes.append(f"start SC-5 by SQP ({info['source']}): J_f = {info['J']}, "
                      f"{'stable' if info['stable'] else 'not stable: not used'}")

@@ -25,7 +25,6 @@ from synth.design.criteria import stability
 from synth.design.problem import DesignProblem, as_problem
 from synth.design.stability_rule import DEFAULT_RULE, StabilityRule
 from synth.errors import InfeasibleError, ParameterError
-from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.pr import is_positive_real
 
 __all__ = ["ConvexSettings", "StepRecord", "ConvexRun", "run_convex", "problem_for",
@@ -161,6 +160,8 @@ class Problem:
     #: powers (jω/ω_s)^(m−1) … 1 on the imaginary-axis stability frequencies (Hurwitz rows)
     hurwitz_V: np.ndarray | None = None
     rule: StabilityRule = DEFAULT_RULE
+    #: the DesignProblem the samples were taken from (plant, γ, road, rule)
+    design: Any = None
 
     def ratios(self, n: np.ndarray, d: np.ndarray) -> np.ndarray:
         """The J_f terms W|D|/|ψ| (n_models, n_freq); inf where ψ = 0."""
@@ -169,14 +170,13 @@ class Problem:
             return self.perf.weight * np.abs(Dv)[None, :] / np.abs(psi)
 
 
-def problem_for(grid: ModelGrid, fr: FrequencyResponseSet, family: DesignFamily,
-                gamma: float | None = None, road: str | None = None,
-                settings: "ConvexSettings | None" = None,
-                rule: StabilityRule | None = None) -> Problem:
-    """Samples for runs on one plant: design pairs of ``fr``; stability pairs of ``grid``
-    on the imaginary axis and, for clause (b), on each model's line Re s = β_m."""
+def problem_for(design: DesignProblem, family: DesignFamily,
+                settings: "ConvexSettings | None" = None) -> Problem:
+    """Samples for runs on one design problem: design pairs of its frequency responses;
+    stability pairs of its grid on the imaginary axis and, for clause (b), on each model's
+    line Re s = β_m."""
     settings = settings or ConvexSettings()
-    design = as_problem(grid, fr, gamma, road, rule)
+    design = as_problem(design)
     grid, fr, gamma, road, rule = design.grid, design.fr, design.gamma, design.road, design.rule
     if fr is None:
         raise ParameterError("the convex method needs the plant's frequency-response cache")
@@ -196,7 +196,7 @@ def problem_for(grid: ModelGrid, fr: FrequencyResponseSet, family: DesignFamily,
     stab = _with_slow_lines(axis, design, omega_s, m, settings)
     return Problem(perf=samples(fr.G, fr.omega, np.maximum(np.abs(P), gamma)),
                    stab=stab, omega_s=omega_s, size=m, screen=StabilityScreen(design),
-                   hurwitz_V=axis.V, rule=rule)
+                   hurwitz_V=axis.V, rule=rule, design=design)
 
 
 def _with_slow_lines(axis: Samples, design: DesignProblem, omega_s: float, m: int,
@@ -515,11 +515,10 @@ def _hurwitz_rows(model: StepModel, lin: Linearisation) -> np.ndarray:
 
 
 # ---------------------------------------------------------------------------- the run
-def run_convex(grid: ModelGrid, fr: FrequencyResponseSet, family: DesignFamily,
-               start: tuple[np.ndarray, np.ndarray], gamma: float | None = None,
-               road: str | None = None, settings: ConvexSettings | None = None,
-               problem: Problem | None = None, rule: StabilityRule | None = None) -> ConvexRun:
-    """Convex steps from ``start`` = (num, den) (physical, highest power first).
+def run_convex(prob: Problem, family: DesignFamily, start: tuple[np.ndarray, np.ndarray],
+               settings: ConvexSettings | None = None) -> ConvexRun:
+    """Convex steps from ``start`` = (num, den) (physical, highest power first) on the
+    plant samples ``prob`` (:func:`problem_for`).
 
     The start must be PR, in the family and stabilising (else :class:`InfeasibleError`);
     every accepted iterate is PR (exact test), stable (eigenvalues) and no worse in J_f.
@@ -528,14 +527,13 @@ def run_convex(grid: ModelGrid, fr: FrequencyResponseSet, family: DesignFamily,
     settings = settings or ConvexSettings()
     t_start = time.perf_counter()
     m = family.size
-    prob = problem or problem_for(grid, fr, family, gamma, road, settings, rule)
     n = _scale(_pad_to(start[0], m), prob.omega_s)
     d = _scale(_pad_to(start[1], m), prob.omega_s)
     lead = np.abs(d).max()
     n, d = n / lead, d / lead
     if family.fixed_structure and not family.contains(n, d, rtol=1e-7):
         raise InfeasibleError(f"the start is not a member of the {family.name} family")
-    ok, why = _admissible(grid, prob, n, d)
+    ok, why = _admissible(prob, n, d)
     if not ok:
         raise InfeasibleError(f"the start is not admissible: {why}")
     lin = linearise(prob, n, d)
@@ -554,7 +552,7 @@ def run_convex(grid: ModelGrid, fr: FrequencyResponseSet, family: DesignFamily,
         act_s = np.union1d(active_s[kind], _worst(-stab_now, settings.initial_active // 2))
         sol, solve_s, rounds, active[kind], active_s[kind] = solve_step(
             models[kind], prob, lin, family, act, act_s, radius, settings)
-        accepted, alpha = _line_search(grid, prob, lin, sol, settings)
+        accepted, alpha = _line_search(prob, lin, sol, settings)
         if accepted is None:
             alpha = 0.0
             radius = max(radius / 4, settings.min_trust_radius)
@@ -583,7 +581,7 @@ def run_convex(grid: ModelGrid, fr: FrequencyResponseSet, family: DesignFamily,
     return run
 
 
-def screen_starts(grid: ModelGrid, prob: Problem, family: DesignFamily,
+def screen_starts(prob: Problem, family: DesignFamily,
                   starts: list[tuple[np.ndarray, np.ndarray]], count: int
                   ) -> list[tuple[np.ndarray, np.ndarray]]:
     """Up to ``count`` admissible starts (PR, in the family, stable), spread evenly over the
@@ -595,7 +593,7 @@ def screen_starts(grid: ModelGrid, prob: Problem, family: DesignFamily,
         d = _scale(_pad_to(den, family.size), prob.omega_s)
         if family.fixed_structure and not family.contains(n, d, rtol=1e-7):
             continue
-        if np.isfinite(prob.ratios(n, d).max()) and _admissible(grid, prob, n, d)[0]:
+        if np.isfinite(prob.ratios(n, d).max()) and _admissible(prob, n, d)[0]:
             ok.append((num, den))
     if len(ok) <= count:
         return ok
@@ -603,7 +601,7 @@ def screen_starts(grid: ModelGrid, prob: Problem, family: DesignFamily,
     return [ok[i] for i in picks]
 
 
-def _line_search(grid: ModelGrid, prob: Problem, lin: Linearisation, sol: tuple | None,
+def _line_search(prob: Problem, lin: Linearisation, sol: tuple | None,
                  settings: ConvexSettings) -> tuple[tuple | None, float]:
     """First of x_k + α(x* − x_k), α = 1, ½, … that is PR, stable and no worse in J_f."""
     if sol is None:
@@ -616,14 +614,13 @@ def _line_search(grid: ModelGrid, prob: Problem, lin: Linearisation, sol: tuple 
         # is exactly the one whose PR test and eigenvalues were checked
         n, d = np.maximum(n, 0.0), np.maximum(d, 0.0)
         if float(prob.ratios(n, d).max()) <= lin.J * (1 + 1e-12) and \
-                _admissible(grid, prob, n, d)[0]:
+                _admissible(prob, n, d)[0]:
             return (n, d), alpha
         alpha /= 2
     return None, 0.0
 
 
-def _admissible(grid: ModelGrid, prob: Problem, n: np.ndarray, d: np.ndarray
-                ) -> tuple[bool, str]:
+def _admissible(prob: Problem, n: np.ndarray, d: np.ndarray) -> tuple[bool, str]:
     """Non-negative coefficients, PR (exact test) and stable (eigenvalues).
 
     Eigenvalues are computed first on the sentinel trims of ``prob.screen`` (a fraction
@@ -644,7 +641,8 @@ def _admissible(grid: ModelGrid, prob: Problem, n: np.ndarray, d: np.ndarray
         screen.pre += 1
         st = stability(screen.small, num, den)
     if st is None or st.stable:
-        st = stability(screen.problem if screen is not None else grid, num, den, prob.rule)
+        st = stability(screen.problem if screen is not None else prob.design, num, den,
+                       prob.rule)
         if screen is not None:
             screen.full += 1
             if not st.stable:

@@ -28,7 +28,7 @@ from synth.design.criteria import (
     evaluate_admittance, jf_from_response, normalise_criterion, stability,
 )
 from synth.design.parameterisation import design_target, hand_start
-from synth.design.problem import as_problem
+from synth.design.problem import DesignProblem, as_problem
 from synth.design.sqp import optimize_network
 from synth.design.stability_rule import StabilityRule
 from synth.errors import InfeasibleError, ParameterError
@@ -122,7 +122,8 @@ class DamperScan:
     c_range: tuple[float, float]
 
 
-def damper_scan(grid: ModelGrid, fr: FrequencyResponseSet, gamma: float | None = None,
+def damper_scan(grid: "ModelGrid | DesignProblem", fr: FrequencyResponseSet | None = None,
+                gamma: float | None = None,
                 road: str | None = None, count: int = 61,
                 rule: StabilityRule | None = None) -> DamperScan:
     """The best stabilising pure damper on a log scan, refined once (never raises).
@@ -170,7 +171,8 @@ def damper_scan(grid: ModelGrid, fr: FrequencyResponseSet, gamma: float | None =
     return DamperScan(best[0], best[1], True, tried, span)
 
 
-def best_damper(grid: ModelGrid, fr: FrequencyResponseSet, gamma: float | None = None,
+def best_damper(grid: "ModelGrid | DesignProblem", fr: FrequencyResponseSet | None = None,
+                gamma: float | None = None,
                 road: str | None = None, count: int = 61,
                 rule: StabilityRule | None = None) -> tuple[float, float]:
     """(c, J_f) of the best stabilising pure damper (see :func:`damper_scan`).
@@ -237,8 +239,6 @@ def optimize_convex(network: Any = None, grid: ModelGrid | None = None,
     design = as_problem(grid, fr, gamma, road, rule)
     if design.fr is None:
         raise ParameterError("optimize_convex needs the model grid and its frequency responses")
-    # the design problem stands for the grid below: its loop and bounds are built once
-    grid, fr, gamma, road, rule = design, design.fr, design.gamma, design.road, design.rule
     if normalise_criterion(criterion) != "Jf":
         raise ParameterError("the convex method minimises J_f only; J_t stays with "
                              "--method sqp (see synth.design.convex.bound, 'J_t')")
@@ -248,14 +248,14 @@ def optimize_convex(network: Any = None, grid: ModelGrid | None = None,
         restarts = 17 if family.fixed_structure else 2
     if family.fixed_structure:
         settings = replace(settings, keep=max(settings.keep, 2))
-    sqp_info, sqp_starts = sqp_warm_start(family, grid, fr, sqp, gamma, road, rule)
+    sqp_info, sqp_starts = sqp_warm_start(family, design, sqp)
     t0 = time.perf_counter()
-    prob = problem_for(grid, fr, family, gamma, road, settings, rule)
+    prob = problem_for(design, family, settings)
     given = [as_admittance(s) for s in starts] + sqp_starts
-    generated, tried = generated_starts(family, grid, fr, prob, gamma, road, restarts, seed)
+    generated, tried = generated_starts(family, design, prob, restarts, seed)
     try:
-        result = best_of_runs(family, grid, fr, given + generated, gamma, road, settings,
-                              prob, t0, always=len(given))
+        result = best_of_runs(family, design, given + generated, settings, prob, t0,
+                              always=len(given))
     except InfeasibleError as exc:
         raise InfeasibleError(f"no stabilising start for {family.name} degree "
                               f"{family.degree}: {exc}; tried {len(given)} given/SQP "
@@ -263,8 +263,7 @@ def optimize_convex(network: Any = None, grid: ModelGrid | None = None,
     return with_sqp_comparison(result, sqp_info)
 
 
-def sqp_warm_start(family: DesignFamily, grid: ModelGrid, fr: FrequencyResponseSet, sqp: Any,
-                   gamma: float, road: str, rule: StabilityRule | None = None
+def sqp_warm_start(family: DesignFamily, design: DesignProblem, sqp: Any
                    ) -> tuple[dict | None, list]:
     """({"J", "time_s", "stable", "source"}, [(num, den)]) of the SQP warm start.
 
@@ -285,8 +284,8 @@ def sqp_warm_start(family: DesignFamily, grid: ModelGrid, fr: FrequencyResponseS
         # "hand": the hand start alone (SC-5's default starts add nine network optima)
         starts = [hand_start(design_target(name))[1]] if sqp == "hand" else None
         t = time.perf_counter()
-        res = optimize_network(name, grid, fr, "Jf", starts=starts, n_random=0, gamma=gamma,
-                               road=road, rule=rule, raise_if_infeasible=False)
+        res = optimize_network(name, design, criterion="Jf", starts=starts, n_random=0,
+                               raise_if_infeasible=False)
         sqp, source = res.to_dict(), (f"computed (synth.design.sqp, "
                                       f"{'hand start only' if starts else 'default starts'}, "
                                       "n_random=0)")
@@ -314,9 +313,8 @@ def with_sqp_comparison(result: "ConvexResult", sqp_info: dict | None) -> "Conve
                                    "comparison": comparison})
 
 
-def generated_starts(family: DesignFamily, grid: ModelGrid, fr: FrequencyResponseSet, prob: Any,
-                     gamma: float, road: str, restarts: int, seed: int,
-                     cache: dict | None = None, extra_classes: bool = True
+def generated_starts(family: DesignFamily, design: DesignProblem, prob: Any, restarts: int,
+                     seed: int, cache: dict | None = None, extra_classes: bool = True
                      ) -> tuple[list[tuple[np.ndarray, np.ndarray]], str]:
     """The method's own starts (see :func:`optimize_convex`) and a sentence saying what
     was tried (for the error message when none stabilises).
@@ -330,7 +328,7 @@ def generated_starts(family: DesignFamily, grid: ModelGrid, fr: FrequencyRespons
     computed once and re-embedded in each degree."""
     cache = {} if cache is None else cache
     if "scan" not in cache:
-        cache["scan"] = damper_scan(grid, fr, gamma, road, rule=prob.rule)
+        cache["scan"] = damper_scan(design)
     scan = cache["scan"]
     c = scan.c if np.isfinite(scan.c) else float(np.sqrt(np.prod(scan.c_range)))
     words = (f"the damper scan ({scan.tried} dampers, c in {scan.c_range[0]:.3g} … "
@@ -340,8 +338,8 @@ def generated_starts(family: DesignFamily, grid: ModelGrid, fr: FrequencyRespons
     damper = damper_starts(family, c, prob.omega_s, 1) if scan.stable else []
     if family.fixed_structure:
         spread = family.spread_members(c, prob.omega_s)
-        hand = screen_starts(grid, prob, family, hand_starts(family), 2)
-        chosen = hand + screen_starts(grid, prob, family, damper + spread, restarts + 1)
+        hand = screen_starts(prob, family, hand_starts(family), 2)
+        chosen = hand + screen_starts(prob, family, damper + spread, restarts + 1)
         return chosen, (words + f", the hand design and {len(spread)} spread "
                         f"{family.name} members ({len(chosen)} admissible)")
     cands = [Start(n, d, "damper", "best damper") for n, d in damper]
@@ -357,9 +355,8 @@ def generated_starts(family: DesignFamily, grid: ModelGrid, fr: FrequencyRespons
     # structures; see polish_network_starts), then diverse screened candidates
     key = ("polished", min(family.degree, 2), restarts)
     if key not in cache:
-        cache[key] = polish_network_starts(grid, fr, nets, restarts + 1, family.degree,
-                                           prob.omega_s, gamma, road,
-                                           networks=max(3, restarts + 1), rule=prob.rule)
+        cache[key] = polish_network_starts(design, nets, restarts + 1, family.degree,
+                                           prob.omega_s, networks=max(3, restarts + 1))
     polished, plog = cache[key]
     polished = [replace(p, num=a, den=b) for p in polished
                 for a, b in [embed(p.num, p.den, family.degree, prob.omega_s, False)]]
@@ -369,8 +366,8 @@ def generated_starts(family: DesignFamily, grid: ModelGrid, fr: FrequencyRespons
                                seed)
     cands += nets + notches + randoms
     left = [s for s in cands if s.group not in {p.group for p in polished}]
-    picked, log = pick_starts(grid, fr, left, restarts + 1 - len(polished), gamma, road,
-                              exhaustive=not scan.stable, rule=prob.rule)
+    picked, log = pick_starts(design, left, restarts + 1 - len(polished),
+                              exhaustive=not scan.stable)
     picked = polished + picked
     if scan.stable and not any(p.group == "damper" for p in picked):
         picked = picked[:restarts] + [cands[0]]        # keep the damper: the safe start
@@ -384,8 +381,7 @@ def generated_starts(family: DesignFamily, grid: ModelGrid, fr: FrequencyRespons
     for group in (notches, randoms) if extra_classes else ():
         if {id(p) for p in picked} & {id(g) for g in group}:
             continue
-        one, more = pick_starts(grid, fr, group, 1, gamma, road, exhaustive=not scan.stable,
-                                rule=prob.rule)
+        one, more = pick_starts(design, group, 1, exhaustive=not scan.stable)
         picked += one
         for k in ("candidates", "checked", "admissible"):
             log[k] += more[k]
@@ -419,18 +415,17 @@ def damper_starts(family: DesignFamily, c: float, omega_s: float, restarts: int
     return out
 
 
-def best_of_runs(family: DesignFamily, grid: ModelGrid, fr: FrequencyResponseSet,
-                 starts: list[tuple[np.ndarray, np.ndarray]], gamma: float, road: str,
-                 settings: ConvexSettings, prob: Any, t0: float, always: int = 0
-                 ) -> ConvexResult:
+def best_of_runs(family: DesignFamily, design: DesignProblem,
+                 starts: list[tuple[np.ndarray, np.ndarray]], settings: ConvexSettings,
+                 prob: Any, t0: float, always: int = 0) -> ConvexResult:
     """Screen every start for ``settings.screen_steps`` steps, continue the
     ``settings.keep`` best and the first ``always`` (given / SQP starts: the guarantee
     "never worse than a given start" needs them run) to convergence, return the best
     verified run."""
     def runner(start, how: ConvexSettings) -> ConvexRun:
         if family.fixed_structure:
-            return run_structured(grid, fr, family, start, prob, how)
-        return run_convex(grid, fr, family, start, gamma, road, how, prob, prob.rule)
+            return run_structured(prob, family, start, how)
+        return run_convex(prob, family, start, how)
 
     screen = replace(settings, max_steps=settings.screen_steps)
     runs: list[tuple[ConvexRun, int]] = []
@@ -456,8 +451,8 @@ def best_of_runs(family: DesignFamily, grid: ModelGrid, fr: FrequencyResponseSet
         if run.stop_reason.startswith("max_steps"):       # screening cut it short
             run = _chain(run, runner((run.num, run.den), settings))
         if family.fixed_structure:    # polish the block-affine result by Y / 1/Y steps
-            polish = run_convex(grid, fr, family, (run.num, run.den), gamma, road,
-                                replace(settings, steps="alternate"), prob, prob.rule)
+            polish = run_convex(prob, family, (run.num, run.den),
+                                replace(settings, steps="alternate"))
             polish.params = family.element_values(polish.num, polish.den)
             run = _chain(run, polish)
         log[i].update(J=run.J, steps=len(run.steps), time_s=run.time_s, stop=run.stop_reason)
@@ -468,8 +463,7 @@ def best_of_runs(family: DesignFamily, grid: ModelGrid, fr: FrequencyResponseSet
     failures = []
     for run in sorted(finals, key=lambda r: r.J):
         try:
-            result = verified_result(family, grid, fr, run, gamma, road, log,
-                                     time.perf_counter() - t0, prob.rule)
+            result = verified_result(family, design, run, log, time.perf_counter() - t0)
         except InfeasibleError as exc:
             failures.append(f"a run ending at J_f {run.J:.6g} failed verification: {exc}")
             continue
@@ -486,9 +480,8 @@ def _chain(first: ConvexRun, second: ConvexRun) -> ConvexRun:
     return second
 
 
-def verified_result(family: DesignFamily, grid: ModelGrid, fr: FrequencyResponseSet, run: ConvexRun,
-                    gamma: float, road: str, log: list[dict], elapsed: float,
-                    rule: StabilityRule | None = None) -> ConvexResult:
+def verified_result(family: DesignFamily, design: DesignProblem, run: ConvexRun,
+                    log: list[dict], elapsed: float) -> ConvexResult:
     """Re-evaluate ``run`` with the criteria module and the exact PR test; fail loudly.
 
     The internal J_f (the constraint functions of the steps) and the criteria module's
@@ -505,7 +498,7 @@ def verified_result(family: DesignFamily, grid: ModelGrid, fr: FrequencyResponse
         params = {k: float(v) for k, v in params.items()}
         num, den = named_network(family.name).admittance(params)
         tol = 1e-6                # the family relations hold to the solver's accuracy
-    ev = evaluate_admittance(num, den, None, grid, fr, "Jf", gamma, road, rule)
+    ev = evaluate_admittance(num, den, None, design, criterion="Jf")
     if not ev.stable:
         raise InfeasibleError("internal error: the convex result fails the stability rule "
                               f"({ev.stability.describe()})")

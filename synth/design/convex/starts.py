@@ -17,10 +17,9 @@ from typing import Sequence
 import numpy as np
 
 from synth.design.criteria import jf_from_response, stability
-from synth.design.problem import as_problem
+from synth.design.problem import DesignProblem, as_problem
 from synth.design.stability_rule import StabilityRule
 from synth.errors import ParameterError
-from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.networks import Network, parse
 from synth.networks.compiled import CompiledAdmittance
 from synth.pr import is_positive_real
@@ -245,10 +244,8 @@ class StabilityScreen:
         return stability(self.problem, num, den).stable
 
 
-def pick_starts(grid: ModelGrid, fr: FrequencyResponseSet, candidates: Sequence[Start],
-                count: int, gamma: float | None = None, road: str | None = None,
-                tries: int = 12, exhaustive: bool = False,
-                rule: StabilityRule | None = None) -> tuple[list[Start], dict]:
+def pick_starts(design: DesignProblem, candidates: Sequence[Start], count: int,
+                tries: int = 12, exhaustive: bool = False) -> tuple[list[Start], dict]:
     """Up to ``count`` admissible (PR, stabilising) starts, one per group, best groups first.
 
     Returns (starts, log) with ``log`` = {"candidates", "groups", "checked", "admissible"}
@@ -262,8 +259,8 @@ def pick_starts(grid: ModelGrid, fr: FrequencyResponseSet, candidates: Sequence[
     log = {"candidates": len(candidates), "groups": 0, "checked": 0, "admissible": 0}
     if not candidates or count <= 0:
         return [], log
-    design = as_problem(grid, fr, gamma, road, rule)
-    sj = 1j * fr.omega
+    design = as_problem(design)
+    sj = 1j * design.fr.omega
     Y = np.array([np.polyval(c.num, sj) / np.polyval(c.den, sj) for c in candidates])
     finite = np.all(np.isfinite(Y), axis=1)
     J = np.full(len(candidates), np.inf)
@@ -308,12 +305,9 @@ def pick_starts(grid: ModelGrid, fr: FrequencyResponseSet, candidates: Sequence[
     return chosen, log
 
 
-def polish_network_starts(grid: ModelGrid, fr: FrequencyResponseSet,
-                          candidates: Sequence[Start], count: int, degree: int,
-                          omega_s: float, gamma: float | None = None, road: str | None = None,
-                          networks: int = 6, iterations: int = 30, first_step: float = 4.0,
-                          min_step: float = 1.03, tries: int = 2, rounds: int = 4,
-                          rule: StabilityRule | None = None
+def polish_network_starts(design: DesignProblem, candidates: Sequence[Start], count: int,
+                          degree: int, omega_s: float, networks: int = 6, iterations: int = 30, first_step: float = 4.0,
+                          min_step: float = 1.03, tries: int = 2, rounds: int = 4
                           ) -> tuple[list[Start], dict]:
     """Up to ``count`` stabilising optima of small networks' element values, best first.
 
@@ -347,7 +341,8 @@ def polish_network_starts(grid: ModelGrid, fr: FrequencyResponseSet,
     if not with_values or count <= 0:
         return [], log
     nets = {c.network: parse(c.network) for c in with_values}
-    design = as_problem(grid, fr, gamma, road, rule)
+    design = as_problem(design)
+    fr = design.fr
     screen = StabilityScreen(design)
 
     def batched_J(pairs: list[tuple[str, np.ndarray]]) -> np.ndarray:

@@ -112,9 +112,10 @@ def affine_maps(structure: Structure, theta: np.ndarray, block: tuple[int, ...],
     return Tn, tn, Td, td
 
 
-def run_structured(grid, fr, family: DesignFamily, start: tuple[np.ndarray, np.ndarray],
-                   prob: Problem, settings: ConvexSettings) -> ConvexRun:
-    """Block-affine convex steps over a fixed structure from ``start`` = (num, den)."""
+def run_structured(prob: Problem, family: DesignFamily, start: tuple[np.ndarray, np.ndarray],
+                   settings: ConvexSettings) -> ConvexRun:
+    """Block-affine convex steps over a fixed structure from ``start`` = (num, den) on
+    the plant samples ``prob``."""
     structure = STRUCTURES.get(family.name)
     if structure is None:
         raise ParameterError(f"no block-affine structure for {family.name!r}")
@@ -128,7 +129,7 @@ def run_structured(grid, fr, family: DesignFamily, start: tuple[np.ndarray, np.n
         raise InfeasibleError(f"the start is not a {family.name} network with positive "
                               f"finite elements: {values}")
     n, d = _scaled(structure, theta, prob.omega_s)
-    ok, why = _admissible(grid, prob, n, d)
+    ok, why = _admissible(prob, n, d)
     if not ok:
         raise InfeasibleError(f"the start is not admissible: {why}")
     lin = linearise(prob, n, d)
@@ -153,7 +154,7 @@ def run_structured(grid, fr, family: DesignFamily, start: tuple[np.ndarray, np.n
         sol, solve_s, rounds, active[i], active_s[i] = solve_step(
             model, prob, lin, family, act, act_s, radius, settings)
         new_theta = None if sol is None else model.theta.value
-        accepted, alpha = _line_search(grid, prob, structure, theta, block, new_theta, lin.J,
+        accepted, alpha = _line_search(prob, structure, theta, block, new_theta, lin.J,
                                        settings)
         if accepted is None:
             alpha, radius = 0.0, max(radius / 4, settings.min_trust_radius)
@@ -179,7 +180,7 @@ def run_structured(grid, fr, family: DesignFamily, start: tuple[np.ndarray, np.n
     return run
 
 
-def _line_search(grid, prob: Problem, structure: Structure, theta: np.ndarray,
+def _line_search(prob: Problem, structure: Structure, theta: np.ndarray,
                  block: tuple[int, ...], new_block: np.ndarray | None, J: float,
                  settings: ConvexSettings) -> tuple[np.ndarray | None, float]:
     """First θ_k + α(θ* − θ_k) on the block (α = 1, ½, …) that is stable and no worse."""
@@ -193,7 +194,7 @@ def _line_search(grid, prob: Problem, structure: Structure, theta: np.ndarray,
         if np.all(cand > 0):
             n, d = _scaled(structure, cand, prob.omega_s)
             if float(prob.ratios(n, d).max()) <= J * (1 + 1e-12) and \
-                    _admissible(grid, prob, n, d)[0]:
+                    _admissible(prob, n, d)[0]:
                 return cand, alpha
         alpha /= 2
     return None, 0.0
