@@ -59,7 +59,7 @@ def linearisation_row(plant: Plant, repeats: int) -> dict:
 
 
 def _continuation_step(plant: Plant, roll_from: float, roll_to: float, speed: float):
-    """One grid step: Newton from the neighbouring trim, then linearise."""
+    """One grid step: Newton from the neighbouring trim, then linearize."""
     start = plant.trim(roll_from, speed)
     guess = plant.solver._pack(start.x, start.w)
     def step():

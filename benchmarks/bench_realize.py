@@ -1,4 +1,4 @@
-"""Realisation speed: Bott–Duffin (classic and RPFG) on biquadratics, catalogue search up
+"""Realization speed: Bott–Duffin (classic and RPFG) on biquadratics, catalogue search up
 to 6 elements (exact and cancelling candidates)."""
 
 from __future__ import annotations

@@ -142,6 +142,20 @@ def to_spice(network: Network, values: Mapping[str, float], name: str = "compens
 
     The comment header states the network, the analogy and every mechanical value with
     its unit.  Example line: ``Lk n1 t2 0.01`` for a spring k = 100 N·m/rad.
+
+    Parameters
+    ----------
+    network : Network
+        The network.
+    values : mapping of str to float
+        Element values by name (k N·m/rad, c N·m·s/rad, b kg·m²).
+    name : str, optional
+        Name of the subcircuit.
+
+    Returns
+    -------
+    str
+        A SPICE subcircuit with ports ``t1 t2`` (force–current analogy).
     """
     if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
         raise ParameterError(f"subcircuit name {name!r} must be a SPICE identifier")
@@ -170,7 +184,20 @@ def to_spice(network: Network, values: Mapping[str, float], name: str = "compens
 
 def to_json_netlist(network: Network, values: Mapping[str, float]) -> dict:
     """JSON form: the network, its graph, ports, and per element the mechanical value and
-    unit, its nodes and its electrical analogue (``{"name", "type", "value", "unit"}``)."""
+    unit, its nodes and its electrical analogue (``{"name", "type", "value", "unit"}``).
+
+    Parameters
+    ----------
+    network : Network
+        The network.
+    values : mapping of str to float
+        Element values by name (k N·m/rad, c N·m·s/rad, b kg·m²).
+
+    Returns
+    -------
+    dict
+        The JSON netlist (terminals, edges, values, units).
+    """
     vals = _checked_values(network, values)
     graph_net = network.to_graph()
     nodes = _node_names(graph_net)
@@ -273,6 +300,25 @@ def from_spice(text: str, subckt: str | None = None, ports: Sequence[str] = ("t1
     :class:`SeriesParallelNetwork` when the graph reduces by series/parallel steps, else
     a :class:`GraphNetwork`.  Any other element type, dot-card, parameter or extra field
     is rejected with its line number.
+
+    Parameters
+    ----------
+    text : str
+        A netlist as written by :func:`to_spice` (or compatible).
+    subckt : str, optional
+        Which subcircuit to read (default: the only one).
+    ports : sequence of str, optional
+        The two port nodes.
+
+    Returns
+    -------
+    tuple
+        (Network, values by element name).
+
+    Raises
+    ------
+    NetworkParseError
+        Naming the line of the first error.
     """
     if not isinstance(text, str):
         raise NetworkParseError(f"netlist must be text, got {type(text).__name__}")
@@ -331,7 +377,18 @@ def from_spice(text: str, subckt: str | None = None, ports: Sequence[str] = ("t1
 
 
 def from_json_netlist(data: Mapping) -> tuple[Network, dict[str, float]]:
-    """Inverse of :func:`to_json_netlist` (mechanical values are authoritative)."""
+    """Inverse of :func:`to_json_netlist` (mechanical values are authoritative).
+
+    Parameters
+    ----------
+    data : mapping
+        A JSON netlist as written by :func:`to_json_netlist`.
+
+    Returns
+    -------
+    tuple
+        (Network, values by element name).
+    """
     if not isinstance(data, Mapping) or "elements" not in data or "ports" not in data:
         raise NetworkParseError('a JSON netlist needs "ports" and "elements"')
     ports = data["ports"]
@@ -354,7 +411,18 @@ def from_json_netlist(data: Mapping) -> tuple[Network, dict[str, float]]:
 
 
 def read_netlist(text: str) -> tuple[Network, dict[str, float]]:
-    """A SPICE or JSON netlist (JSON if the text starts with '{')."""
+    """A SPICE or JSON netlist (JSON if the text starts with '{').
+
+    Parameters
+    ----------
+    text : str
+        A SPICE or JSON netlist (told apart by content).
+
+    Returns
+    -------
+    tuple
+        (Network, values by element name).
+    """
     import json
 
     if text.lstrip().startswith("{"):

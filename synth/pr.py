@@ -484,6 +484,29 @@ def is_positive_real(
     ``margin``.  The zero function is PR (margin 0).  Raises
     :class:`~synth.errors.ParameterError` for empty, non-finite or non-real coefficients
     and for a zero denominator.
+
+    Parameters
+    ----------
+    num : array_like
+        Numerator coefficients, highest power first.
+    den : array_like
+        Denominator coefficients, highest power first.
+    rtol : float, optional
+        A slack ≥ −rtol counts as satisfied.
+    root_tol : float, optional
+        Roots closer than root_tol·|root| are one multiple root (and cancel).
+    axis_tol : float, optional
+        A root with |Re p| ≤ axis_tol·|p| lies on the imaginary axis.
+
+    Returns
+    -------
+    PRResult
+        The verdict, the scale-free margin and the binding condition.
+
+    Raises
+    ------
+    ParameterError
+        For coefficients that are not finite real numbers, or a bad tolerance.
     """
     rtol = _validate_tolerance(rtol, "rtol")
     root_tol = _validate_tolerance(root_tol, "root_tol")
@@ -559,6 +582,20 @@ def biquadratic_pr(
     negated first; if exactly one of N, D was negated Y(σ) < 0 for real σ > 0 (not PR).
     Mixed signs inside N or D raise :class:`ParameterError` (the theorem does not apply;
     use :func:`is_positive_real`).  So do non-finite values and an all-zero denominator.
+
+    Parameters
+    ----------
+    a2, a1, a0 : float
+        Numerator coefficients.
+    d2, d1, d0 : float
+        Denominator coefficients.
+    rtol : float, optional
+        Relative tolerance of the test.
+
+    Returns
+    -------
+    PRResult
+        The verdict of the closed-form test.
     """
     rtol = _validate_tolerance(rtol, "rtol")
     a = _as_coefficients([a2, a1, a0], "numerator")
@@ -614,6 +651,20 @@ def min_real_part(
     x -> ∞.  Returns ``(-inf, ω_p)`` if Re Y is unbounded below near an imaginary-axis pole
     at ω_p and ``(value, inf)`` when the infimum is the limit ω -> ∞.  The value has the
     units of Y (N·m·s/rad for an admittance).  The zero function gives ``(0.0, 0.0)``.
+
+    Parameters
+    ----------
+    num : array_like
+        Numerator coefficients, highest power first.
+    den : array_like
+        Denominator coefficients, highest power first.
+    root_tol : float, optional
+        Root clustering tolerance, as in :func:`is_positive_real`.
+
+    Returns
+    -------
+    tuple of float
+        (min over ω ≥ 0 of Re Y(jω), the ω in rad/s attaining it).
     """
     root_tol = _validate_tolerance(root_tol, "root_tol")
     red = _reduce(num, den, root_tol)

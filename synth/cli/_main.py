@@ -74,17 +74,76 @@ def _finite_floats(parser: argparse.ArgumentParser) -> None:
                 _finite_floats(sub)
 
 
-def emit(result: Any, as_json: bool) -> None:
-    """Print a handler's result: JSON when asked, otherwise a readable listing."""
+def emit(result: Any, as_json: bool, text: Callable[[Any, Any], str] | None = None,
+         args: argparse.Namespace | None = None) -> None:
+    """Print a handler's result: JSON with ``--json``, otherwise text.
+
+    ``result`` is None (nothing to print), a string, JSON-serialisable data, or an object
+    with ``to_dict()`` (and optionally ``text()``).  The text is ``text(result, args)``
+    when the command registered a formatter (``set_defaults(text=...)``), else the
+    object's ``text()``, else the string, else a readable listing of the data.
+    """
     if result is None:
         return
     if as_json:
-        json.dump(result, sys.stdout, indent=2, default=_json_default)
+        data = result.to_dict() if hasattr(result, "to_dict") else result
+        json.dump(data, sys.stdout, indent=2, default=_json_default)
         sys.stdout.write("\n")
+        return
+    if text is not None:
+        out = text(result, args)
+    elif hasattr(result, "text"):
+        out = result.text()
     elif isinstance(result, str):
-        print(result)
+        out = result
     else:
-        print(json.dumps(result, indent=2, default=_json_default))
+        out = render_text(result.to_dict() if hasattr(result, "to_dict") else result)
+    if out:
+        print(out)
+
+
+def render_text(data: Any, indent: int = 0) -> str:
+    """A readable listing of JSON-like data: ``key: value`` lines, nested blocks indented."""
+    pad = "  " * indent
+    if isinstance(data, dict):
+        lines = []
+        for key, value in data.items():
+            if _scalar(value) or (isinstance(value, (list, tuple)) and all(map(_scalar, value))
+                                  and len(value) <= 12):
+                lines.append(f"{pad}{key}: {_word(value)}")
+            elif not value:
+                lines.append(f"{pad}{key}: {_word(value)}")
+            else:
+                lines.append(f"{pad}{key}:")
+                lines.append(render_text(value, indent + 1))
+        return "\n".join(lines)
+    if isinstance(data, (list, tuple)):
+        lines = []
+        for item in data:
+            if _scalar(item) or (isinstance(item, (list, tuple)) and all(map(_scalar, item))):
+                lines.append(f"{pad}- {_word(item)}")
+            else:
+                block = render_text(item, indent + 1).split("\n")
+                lines.append(f"{pad}- {block[0].lstrip()}")
+                lines.extend(block[1:])
+        return "\n".join(lines)
+    return pad + _word(data)
+
+
+def _scalar(value: Any) -> bool:
+    return value is None or isinstance(value, (str, int, float, bool, complex))
+
+
+def _word(value: Any) -> str:
+    if isinstance(value, bool) or value is None:
+        return {True: "yes", False: "no", None: "-"}[value]
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_word(v) for v in value) + "]" if value else "[]"
+    if isinstance(value, dict):
+        return "{}"
+    return str(value)
 
 
 def _json_default(obj: Any) -> Any:
@@ -114,7 +173,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     as_json = getattr(args, "json", False)
     try:
         result = handler(args)
-        emit(result, as_json)
+        emit(result, as_json, getattr(args, "text", None), args)
     except BrokenPipeError:  # output piped into head & co.
         sys.stderr.close()
     except KeyboardInterrupt:

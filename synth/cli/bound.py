@@ -10,8 +10,9 @@ from __future__ import annotations
 import argparse
 
 from synth.cli import add_json_flag
-from synth.design.criteria import GAMMA, ROADS, normalise_criterion
-from synth.design.plant_source import add_plant_argument, load_plant
+from synth.cli._options import add_plant_argument
+from synth.design.criteria import GAMMA, ROADS, normalize_criterion
+from synth.design.plant_source import load_plant
 from synth.errors import ParameterError
 
 EXAMPLES = """examples:
@@ -54,11 +55,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--road", default="wheelbase", choices=ROADS)
     add_plant_argument(parser)
     add_json_flag(parser)
-    parser.set_defaults(handler=bound_command)
+    parser.set_defaults(handler=bound_command, text=bound_text)
 
 
 def bound_command(args: argparse.Namespace) -> dict:
-    if normalise_criterion(args.criterion) != "Jf":
+    if normalize_criterion(args.criterion) != "Jf":
         raise ParameterError("synth bound computes J_f only; J_t stays with SQP "
                              "('synth optimize NETWORK --criterion Jt')")
     if not 1 <= args.order <= 12:
@@ -97,3 +98,16 @@ def _point(p: dict) -> dict:
             "time_s": p["time_s"], "steps": len(p["steps"]),
             "step_solve_s": [s["solve_s"] for s in p["steps"]],
             "active": [s["active"] for s in p["steps"]]}
+
+
+def bound_text(out: dict, args: argparse.Namespace) -> str:
+    """The best J_f found per degree (upper bounds: verified designs) and the final design."""
+    points = out.get("points") or out["chain"]
+    lines = [f"best J_f found, PR admittances of degree ≤ n ({out['how']}; upper bounds, "
+             "verified designs):"]
+    lines += [f"  n = {p['order']}: J_f = {p['J']:.6g}  ({p['chain_variant']} chain)"
+              for p in points]
+    final = points[-1] if "points" in out else out
+    lines.append(f"  degree {final['order']}: numerator {final['numerator']}")
+    lines.append(f"  {'':>{len(str(final['order'])) + 7}} denominator {final['denominator']}")
+    return "\n".join(lines)

@@ -5,11 +5,11 @@ from __future__ import annotations
 import argparse
 
 from synth.cli import add_json_flag
-from synth.design.criteria import CRITERIA, GAMMA, ROADS, evaluate_admittance, normalise_criterion
-from synth.design.parameterisation import BiquadraticParameterisation, design_target
-from synth.design.plant_source import add_plant_argument, load_plant
-from synth.errors import ParameterError
-from synth.networks import Biquadratic, parse_values
+from synth.cli._options import add_plant_argument
+from synth.design.criteria import CRITERIA, GAMMA, ROADS, evaluate_admittance, normalize_criterion
+from synth.design.parameterisation import admittance_of
+from synth.design.plant_source import load_plant
+from synth.networks import parse_values
 
 EXAMPLES = """\
 examples:
@@ -44,31 +44,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="road input: both wheels with wheelbase delay, or front only")
     add_plant_argument(parser)
     add_json_flag(parser)
-    parser.set_defaults(handler=evaluate_command)
-
-
-def admittance_from(network: str, params: dict) -> tuple:
-    """(num, den, response function) for NETWORK and its parameters."""
-    target = design_target(network)
-    if isinstance(target, BiquadraticParameterisation) and set(params) == {
-            "a2", "a1", "a0", "d2", "d1", "d0"}:
-        bq = Biquadratic(**params)
-        if min(params.values()) < 0 or not (params["d2"] > 0 or params["d1"] > 0 or
-                                             params["d0"] > 0):
-            raise ParameterError("SC-5 coefficients must be non-negative with some d_i > 0")
-        _require_pr(bq)
-        return bq.numerator, bq.denominator, bq.frequency_response
-    z = target.z_from(params)
-    if isinstance(target, BiquadraticParameterisation):
-        _require_pr(target.biquadratic(z))
-    num, den = target.admittance(z)
-    return num, den, lambda omega: target.response(z[None, :], omega)[0]
+    parser.set_defaults(handler=evaluate_command, text=evaluation_text)
 
 
 def evaluate_command(args: argparse.Namespace) -> dict:
-    normalise_criterion(args.criterion)          # fail before the plant is loaded
+    normalize_criterion(args.criterion)          # fail before the plant is loaded
     params = parse_values(args.params)
-    num, den, response = admittance_from(args.network, params)
+    num, den, response = admittance_of(args.network, params)
     grid, fr = load_plant(args.plant)
     res = evaluate_admittance(num, den, response(fr.omega), grid, fr, args.criterion,
                               args.gamma, args.road)
@@ -78,9 +60,19 @@ def evaluate_command(args: argparse.Namespace) -> dict:
     return out
 
 
-def _require_pr(bq: Biquadratic) -> None:
-    """SC-5 means a positive-real biquadratic: refuse others with the theorem's margin."""
-    margin = bq.pr_margin()
-    if margin < -1e-12 * max(bq.a1 * bq.d1, 1e-300):
-        raise ParameterError(f"SC-5 must be positive-real: a1·d1 − (√(a0·d2) − √(a2·d0))² = "
-                             f"{margin:.4g} < 0")
+def evaluation_text(out: dict, args: argparse.Namespace) -> str:
+    """The criterion's value, the verdict of the stability rule and the worst case."""
+    worst = out.get("worst") or {}
+    values = ", ".join(f"{k}={v:g}" for k, v in out["params"].items())
+    lines = [f"{out['network']} ({values}): {out['criterion']} = {out['J']:.6g}; "
+             f"{'stable' if out['stable'] else 'UNSTABLE'} under the stability rule"]
+    if worst:
+        lines.append(f"  worst case: roll {worst.get('roll_deg')} deg, {worst.get('speed')} m/s, "
+                     f"{worst.get('omega', float('nan')):.4g} rad/s")
+    stability = out.get("stability") or {}
+    if "clause" in stability:
+        lines.append(f"  binding clause ({stability['clause']}): margin "
+                     f"{stability['margin']:.4g} 1/s at roll {stability['trim']['roll_deg']} deg, "
+                     f"{stability['trim']['speed']} m/s")
+    lines.append("  (details: --json)")
+    return "\n".join(lines)

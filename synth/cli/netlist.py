@@ -11,7 +11,7 @@ from synth.cli._paths import writable_file
 from synth.errors import EnvironmentProblem, ParameterError
 from synth.netlist import read_netlist, to_json_netlist, to_spice
 from synth.networks import HAND_DESIGNS, parse_values, resolve_network
-from synth.networks.named import _normalise_name
+from synth.networks.named import _normalize_name
 
 EXAMPLE = """\
 examples:
@@ -39,7 +39,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("-o", "--output", help="write the netlist here (.json → JSON form)")
     parser.add_argument("--read", metavar="FILE", help="import a SPICE/JSON netlist instead")
     add_json_flag(parser)
-    parser.set_defaults(handler=run)
+    parser.set_defaults(handler=run, text=netlist_text)
 
 
 def run(args: argparse.Namespace) -> dict | str:
@@ -60,7 +60,7 @@ def run(args: argparse.Namespace) -> dict | str:
         network = resolve_network(args.network)
         values = parse_values(args.params)
         if args.hand_design:
-            key = _normalise_name(args.network)
+            key = _normalize_name(args.network)
             if key not in HAND_DESIGNS:
                 raise ParameterError(f"no published hand design for {args.network!r}; "
                                      f"known: {sorted(HAND_DESIGNS)}")
@@ -70,6 +70,9 @@ def run(args: argparse.Namespace) -> dict | str:
     if args.output:
         path = Path(args.output)
         path.write_text(json.dumps(as_json, indent=2) + "\n" if path.suffix == ".json" else text)
-    if args.json:
-        return {**as_json, "spice": text, "output": args.output}
-    return f"wrote {args.output}" if args.output else text.rstrip("\n")
+    return {**as_json, "spice": text, "output": args.output}
+
+
+def netlist_text(result: dict, args: argparse.Namespace) -> str:
+    """The SPICE text, or where it was written."""
+    return f"wrote {result['output']}" if result["output"] else result["spice"].rstrip("\n")

@@ -39,7 +39,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     adm.add_argument("--symbolic", action="store_true",
                      help="print the admittance in the element symbols instead of numbers")
     add_json_flag(adm)
-    adm.set_defaults(handler=admittance_command)
+    adm.set_defaults(handler=admittance_command, text=admittance_text)
 
     info = sub.add_parser("info", help="element counts, canonical form, series-parallel or not",
                           epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -58,12 +58,12 @@ def admittance_command(args: argparse.Namespace) -> dict:
     else:
         num, den = net.admittance(parse_values(args.params))
         result = {"network": str(net), "numerator": num.tolist(), "denominator": den.tolist()}
-    if not args.json:
-        print(f"Y(s) for {result['network']}")
-        print(f"  numerator   {result['numerator']}")
-        print(f"  denominator {result['denominator']}")
-        return None  # type: ignore[return-value]
     return result
+
+
+def admittance_text(result: dict, args: argparse.Namespace) -> str:
+    return (f"Y(s) for {result['network']}\n  numerator   {result['numerator']}\n"
+            f"  denominator {result['denominator']}")
 
 
 def info_command(args: argparse.Namespace) -> dict:

@@ -5,8 +5,9 @@ from __future__ import annotations
 import argparse
 
 from synth.cli import add_json_flag
-from synth.design.criteria import GAMMA, ROADS, normalise_criterion
-from synth.design.plant_source import add_plant_argument, load_plant
+from synth.cli._options import add_plant_argument
+from synth.design.criteria import GAMMA, ROADS, normalize_criterion
+from synth.design.plant_source import load_plant
 from synth.design.sqp import optimize_network
 from synth.design.tables import format_markdown, study_tables
 from synth.errors import ParameterError
@@ -61,7 +62,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="optimise SC-1..SC-5 on Jt and Jf: the study's Tables 3 and 4")
     add_plant_argument(parser)
     add_json_flag(parser)
-    parser.set_defaults(handler=optimize_command)
+    parser.set_defaults(handler=optimize_command, text=optimization_text)
 
 
 def optimize_command(args: argparse.Namespace):
@@ -69,10 +70,10 @@ def optimize_command(args: argparse.Namespace):
         grid, fr = load_plant(args.plant)
         rows = study_tables(grid, fr, n_random=args.random, seed=args.seed,
                             max_iter=args.max_iter)
-        return {"rows": rows} if args.json else format_markdown(rows)
+        return {"rows": rows}
     if not args.network and not (args.method == "convex" and args.order):
         raise ParameterError("give a NETWORK (e.g. SC-2) or --table")
-    criterion = normalise_criterion(args.criterion)
+    criterion = normalize_criterion(args.criterion)
     if args.method == "convex":
         return _convex(args, criterion)
     starts = [parse_values(s) for s in args.start] if args.start else None
@@ -80,7 +81,12 @@ def optimize_command(args: argparse.Namespace):
     result = optimize_network(args.network, grid, fr, criterion, starts=starts,
                               n_random=args.random, seed=args.seed, max_iter=args.max_iter,
                               gamma=args.gamma, road=args.road)
-    return result.to_dict() if args.json else summary_text(result.to_dict())
+    return result.to_dict()
+
+
+def optimization_text(result: dict, args: argparse.Namespace) -> str:
+    """Tables 3 and 4 as Markdown (``--table``), else a summary of the optimisation."""
+    return format_markdown(result["rows"]) if "rows" in result else summary_text(result)
 
 
 def summary_text(result: dict) -> str:
@@ -101,8 +107,9 @@ def summary_text(result: dict) -> str:
                      f"{worst.get('omega', float('nan')):.4g} rad/s")
     starts = result.get("starts") or []
     ok = sum(1 for s in starts if s.get("stable"))
+    elapsed = result.get("elapsed_s", result.get("time_s", float("nan")))
     lines.append(f"  {len(starts)} start(s), {ok} ended stable; "
-                 f"{result.get('elapsed_s', float('nan')):.1f} s (details: --json)")
+                 f"{elapsed:.1f} s (details: --json)")
     return "\n".join(lines)
 
 

@@ -39,22 +39,25 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--jobs", type=int, default=2, help="worker processes for the search (2)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     add_json_flag(parser)
-    parser.set_defaults(handler=paper_command)
+    parser.set_defaults(handler=paper_command, text=paper_text)
 
 
-def paper_command(args: argparse.Namespace) -> dict | str:
+def paper_command(args: argparse.Namespace) -> dict:
     from synth.paper import build_paper
 
     writable_dir(args.output, "--output")
     mode = "quick" if args.quick else "tiny" if args.tiny else "full"
     result = build_paper(args.output, mode=mode, plant=args.plant, jobs=args.jobs,
                          progress=not args.no_progress)
-    if args.json:
-        return result.to_dict()
-    lines = [f"wrote {result.output / 'report.md'} in {result.total_s:.1f} s wall, "
-             f"{result.total_cpu_s:.1f} s CPU ({mode} mode; load average "
-             f"{result.load['start']:.2f} at the start)"]
-    lines += [f"  {name}: {t:.1f} s wall, {result.cpu_seconds[name]:.1f} s CPU, load "
-              f"{result.load[name]:.2f}" for name, t in result.seconds.items()]
-    lines += [f"  FAILED {name}: {err}" for name, err in result.errors.items()]
+    return {**result.to_dict(), "mode": mode}
+
+
+def paper_text(result: dict, args: argparse.Namespace) -> str:
+    """Where the report went, and the time of each section."""
+    lines = [f"wrote {result['report']} in {result['total_s']:.1f} s wall, "
+             f"{result['total_cpu_s']:.1f} s CPU ({result['mode']} mode; load average "
+             f"{result['load']['start']:.2f} at the start)"]
+    lines += [f"  {name}: {t:.1f} s wall, {result['cpu_seconds'][name]:.1f} s CPU, load "
+              f"{result['load'][name]:.2f}" for name, t in result["seconds"].items()]
+    lines += [f"  FAILED {name}: {err}" for name, err in result["errors"].items()]
     return "\n".join(lines)

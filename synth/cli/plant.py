@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 import time
 
 from synth.cli import add_json_flag
@@ -80,7 +81,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     trim = sub.add_parser("trim", help="steady-turning trim", epilog=EXAMPLES, formatter_class=fmt,
                           description="Solve the steady turn at a roll angle and speed.")
     _common(trim)
-    trim.set_defaults(handler=trim_command)
+    trim.set_defaults(handler=trim_command, text=trim_text)
 
     modes = sub.add_parser("modes", help="eigenvalues with frequency, damping and mode name",
                            epilog=EXAMPLES, formatter_class=fmt,
@@ -92,7 +93,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                        help="element values, e.g. k=100,c=5,b=0.1")
     modes.add_argument("--max-frequency", type=float, default=200.0,
                        help="list modes with |λ| up to this (rad/s; default 200)")
-    modes.set_defaults(handler=modes_command)
+    modes.set_defaults(handler=modes_command, text=modes_text)
 
     build = sub.add_parser("build", help="trims and linear models over the study's grid (cached)",
                            epilog=EXAMPLES, formatter_class=fmt,
@@ -130,6 +131,9 @@ SHIPPED_MACHINE = {"gsxr1000": "gsxr1000_params"}
 
 def _parameters(args):
     """The parameter set ``--params`` names (``gsxr1000``: the shipped calibrated machine)."""
+    if Path(args.params).name == "gsxr1000.json":
+        raise ParameterError("gsxr1000.json holds the machine's published facts, not a parameter "
+                             "set; the shipped machine is '--params gsxr1000'")
     return load_parameters(SHIPPED_MACHINE.get(args.params, args.params), tyre=args.tyre)
 
 
@@ -140,10 +144,11 @@ def _plant(args):
 def trim_command(args) -> dict:
     plant = _plant(args)
     trim = plant.trim(args.roll, args.speed)
-    result = {"params": plant.params.name, "version": plant.version, "trim": trim.summary()}
-    if args.json:
-        return result
-    lines = [f"steady turn of {plant.params.name}: roll {args.roll:g} deg, speed {args.speed:g} m/s"]
+    return {"params": plant.params.name, "version": plant.version, "trim": trim.summary()}
+
+
+def trim_text(result: dict, args) -> str:
+    lines = [f"steady turn of {result['params']}: roll {args.roll:g} deg, speed {args.speed:g} m/s"]
     for key, value in result["trim"].items():
         lines.append(f"  {key:24s} {value}")
     return "\n".join(lines)
@@ -168,12 +173,13 @@ def modes_command(args) -> dict:
          else closed_loop_matrices(ModelGrid.stack([model]), *compensator)[0])
     modes = plant.modes(args.roll, args.speed, A=A, trim=trim)
     listed = [m.as_dict() for m in modes if m.natural_frequency <= args.max_frequency]
-    result = {"params": plant.params.name, "roll_deg": args.roll, "speed": args.speed,
-              "network": args.network, "modes": listed}
-    if args.json:
-        return result
+    return {"params": plant.params.name, "roll_deg": args.roll, "speed": args.speed,
+            "network": args.network, "modes": listed}
+
+
+def modes_text(result: dict, args) -> str:
     lines = [f"{'mode':18s} {'Re λ (1/s)':>12s} {'Im λ (rad/s)':>13s} {'ζ':>8s}"]
-    for m in listed:
+    for m in result["modes"]:
         re, im = m["eigenvalue"]
         lines.append(f"{m['name']:18s} {re:12.3f} {im:13.3f} {m['damping_ratio']:8.4f}")
     return "\n".join(lines)

@@ -38,7 +38,7 @@ def register_cli(subparsers: argparse._SubParsersAction) -> None:
     cal.add_argument("--no-sensitivities", action="store_true", help="skip the identifiability Jacobian")
     cal.add_argument("--workers", type=int, default=2, help="processes for Jacobians (default 2)")
     add_json_flag(cal)
-    cal.set_defaults(handler=calibrate_command)
+    cal.set_defaults(handler=calibrate_command, text=calibration_text)
 
     plot = subparsers.add_parser(
         "plot", help="plant views (root loci, Nyquist, road forcing) as PNG",
@@ -48,7 +48,7 @@ def register_cli(subparsers: argparse._SubParsersAction) -> None:
     plot.add_argument("kind", choices=PLOT_KINDS)
     plot.add_argument("--output", default="reports/plant", help="PNG folder (default reports/plant)")
     add_json_flag(plot)
-    plot.set_defaults(handler=plot_command)
+    plot.set_defaults(handler=plot_command, text=lambda result, args: "\n".join(result["files"]))
 
 
 def calibrate_command(args: argparse.Namespace) -> dict:
@@ -89,26 +89,27 @@ def calibrate_command(args: argparse.Namespace) -> dict:
     summary.update({"report": str(md), "report_json": str(js),
                     "targets_met": sum(t["met"] for t in report["targets"]), "targets": len(report["targets"]),
                     "trends_holding": sum(t["holds"] for t in report["trends"]), "trends": len(report["trends"])})
-    if not args.json:
-        for t in report["targets"]:
-            print(f"{t['name']:36s} model {t['model'] if t['model'] is None else round(t['model'], 4)!s:>10} "
-                  f"wanted {t['target']:28s} {'met' if t['met'] else 'MISSED'}")
-        for t in report["trends"]:
-            print(f"trend {t['name']:30s} {'holds' if t['holds'] else 'DOES NOT HOLD'}")
-        print(f"report: {md}")
-        return None
+    summary["target_results"] = [{k: t[k] for k in ("name", "model", "target", "met")}
+                                 for t in report["targets"]]
+    summary["trend_results"] = [{k: t[k] for k in ("name", "holds")} for t in report["trends"]]
     return summary
+
+
+def calibration_text(summary: dict, args: argparse.Namespace) -> str:
+    """One line per target and trend, and where the report went."""
+    lines = [f"{t['name']:36s} model {t['model'] if t['model'] is None else round(t['model'], 4)!s:>10} "
+             f"wanted {t['target']:28s} {'met' if t['met'] else 'MISSED'}"
+             for t in summary["target_results"]]
+    lines += [f"trend {t['name']:30s} {'holds' if t['holds'] else 'DOES NOT HOLD'}"
+              for t in summary["trend_results"]]
+    return "\n".join(lines + [f"report: {summary['report']}"])
 
 
 def plot_command(args: argparse.Namespace) -> dict | None:
     from synth.calibration.plots import make_plots
 
     paths = make_plots(args.kind, writable_dir(args.output))
-    if args.json:
-        return {"files": [str(p) for p in paths]}
-    for p in paths:
-        print(p)
-    return None
+    return {"files": [str(p) for p in paths]}
 
 
 def main(argv=None) -> int:
@@ -131,5 +132,5 @@ def main(argv=None) -> int:
         code, message = describe_failure(exc)
         print(f"synth.calibration: error: {' '.join(message.splitlines())}", file=sys.stderr)
         return code
-    emit(result, getattr(args, "json", False))
+    emit(result, getattr(args, "json", False), getattr(args, "text", None), args)
     return 0

@@ -41,17 +41,19 @@ def register(subparsers: Any) -> None:
         help=f"relative tolerance: PR iff margin >= -rtol (default {DEFAULT_RTOL:g})",
     )
     add_json_flag(parser)
-    parser.set_defaults(handler=run)
+    parser.set_defaults(handler=run, text=verdict_text)
 
 
-def run(args: argparse.Namespace) -> dict[str, Any] | str:
-    """Handler: the JSON dict with ``--json``, otherwise a one-line verdict."""
+def run(args: argparse.Namespace) -> dict[str, Any]:
+    """Handler: the verdict, its margin and reason (``PRResult.to_dict``)."""
     num = parse_coefficients(args.num, "--num")
     den = parse_coefficients(args.den, "--den")
     if not (math.isfinite(args.rtol) and 0 <= args.rtol < 1):
         raise ParameterError(f"--rtol must be a finite number in [0, 1), got {args.rtol!r}")
-    result = is_positive_real(num, den, rtol=args.rtol)
-    if args.json:
-        return result.to_dict()
-    verdict = "PR" if result.positive_real else "NOT PR"
-    return f"{verdict} (margin {result.margin:.6g}): {result.reason}"
+    return is_positive_real(num, den, rtol=args.rtol).to_dict()
+
+
+def verdict_text(result: dict[str, Any], args: argparse.Namespace) -> str:
+    """One line: PR or NOT PR, the margin and the reason."""
+    verdict = "PR" if result["positive_real"] else "NOT PR"
+    return f"{verdict} (margin {result['margin']:.6g}): {result['reason']}"

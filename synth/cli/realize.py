@@ -7,9 +7,10 @@ import json
 from pathlib import Path
 
 from synth.cli import add_json_flag
+from synth.cli._options import add_plant_argument
 from synth.cli._paths import writable_file
 from synth.design import evaluate_admittance
-from synth.design.plant_source import add_plant_argument, load_plant
+from synth.design.plant_source import load_plant
 from synth.errors import ParameterError
 from synth.lti import DESIGN_LOG10_RANGE
 from synth.poly import parse_coefficients
@@ -74,7 +75,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--no-plant-check", action="store_true",
                         help="with --reduce: do not evaluate J_f and stability on the plant")
     add_json_flag(parser)
-    parser.set_defaults(handler=run)
+    parser.set_defaults(handler=run, text=realization_text)
 
 
 def parse_band(text: str) -> tuple[float, float] | None:
@@ -113,7 +114,7 @@ def plant_check(result, plant: str | None) -> dict:
     return out
 
 
-def run(args: argparse.Namespace) -> dict | str:
+def run(args: argparse.Namespace) -> dict:
     if args.output:
         writable_file(args.output, "-o/--output")
     if args.draw:
@@ -137,16 +138,19 @@ def run(args: argparse.Namespace) -> dict | str:
 
         draw_network(result.network, args.draw, values=result.values, style=args.style)
         out["drawing"] = args.draw
-    if args.json:
-        return out
-    lines = [f"network: {out['network'] if result.network is not None else result.description}",
-             f"method: {result.method}   elements: {result.element_count} "
-             f"(reactive {result.reactive_count})   verification error: "
-             f"{result.verification_error:.2e}"]
+    return out
+
+
+def realization_text(out: dict, args: argparse.Namespace) -> str:
+    """The network, its element values, the checks and the notes."""
+    lines = [f"network: {out['network'] if out['network'] is not None else out['description']}",
+             f"method: {out['method']}   elements: {out['element_count']} "
+             f"(reactive {out['reactive_count']})   verification error: "
+             f"{out['verification_error']:.2e}"]
     lines += [f"  {e['name']} = {e['value']:.6g} {e['unit']}" for e in out["elements"]]
     if args.reduce is not None:
-        lines.append(f"target realised: {result.target_realised}")
-    if result.reduction is not None:
+        lines.append(f"target realised: {out['target_realised']}")
+    if out["reduction"] is not None:
         err = out["error_vs_original"]
         lines.append(f"error vs original: {err['band']:.2e} on {err['band_rad_s'][0]:.4g}–"
                      f"{err['band_rad_s'][1]:.4g} rad/s, {err['verification_range']:.2e} over "
@@ -158,7 +162,7 @@ def run(args: argparse.Namespace) -> dict | str:
             f"{k} J_f = {v['Jf']:.6g} ({'stable' if v['stable'] else 'UNSTABLE'})"
             for k, v in pc.items() if isinstance(v, dict))
             + f"; J_f relative change {pc['Jf_relative_change']:.2e}")
-    lines += [f"note: {n}" for n in result.notes]
+    lines += [f"note: {n}" for n in out["notes"]]
     if args.output:
         lines.append(f"wrote {args.output}")
     return "\n".join(lines)

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from typing import Any
 
-from synth.cli import add_json_flag
+from synth.cli import add_json_flag, emit
+from synth.cli._options import add_plant_argument
 from synth.cli._paths import writable_dir
-from synth.design.plant_source import add_plant_argument, load_plant
+from synth.design.plant_source import load_plant
 from synth.errors import SynthError
 from synth.search.methods import METHODS
 from synth.search.report import build_report, report_text
@@ -67,7 +67,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         epilog=REPORT_EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
     _add_report_options(report)
     add_json_flag(report)
-    report.set_defaults(handler=report_command)
+    report.set_defaults(handler=report_command, text=lambda report, args: report_text(report))
 
 
 def _add_search_options(p: argparse.ArgumentParser) -> None:
@@ -133,7 +133,7 @@ def _add_report_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--settings", dest="settings_key", help="which optimiser settings' results")
 
 
-def search_command(args: argparse.Namespace) -> dict[str, Any]:
+def search_command(args: argparse.Namespace) -> runner.SearchSummary:
     if args.max_elements is None:
         raise SynthError("--max-elements is required (or use 'synth search report')")
     spec = SearchSpec(
@@ -147,24 +147,16 @@ def search_command(args: argparse.Namespace) -> dict[str, Any]:
     summary = runner.run_search(spec, grid, args.store, fr=fr, engine=args.engine, jobs=args.jobs,
                          scheduler=args.scheduler, progress=args.progress)
     if summary.interrupted:
-        _print(summary.to_dict() if args.json else summary.text(), args.json)
+        emit(summary, args.json)            # what was stored before the interruption
+        sys.stdout.flush()
         raise KeyboardInterrupt
-    return summary.to_dict() if args.json else summary.text()
+    return summary
 
 
-def report_command(args: argparse.Namespace) -> dict[str, Any] | str:
+def report_command(args: argparse.Namespace) -> dict[str, Any]:
     if args.out is not None:
         writable_dir(args.out, "--out")
     report = build_report(args.store, top=args.top, plant_version=args.plant_version,
                           criterion=args.criterion, settings_key=args.settings_key,
                           out_dir=args.out, winners=args.winners)
-    return report if args.json else report_text(report)
-
-
-def _print(result: Any, as_json: bool) -> None:
-    if as_json:
-        json.dump(result, sys.stdout, indent=2)
-        sys.stdout.write("\n")
-    else:
-        print(result)
-    sys.stdout.flush()
+    return report

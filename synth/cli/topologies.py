@@ -153,8 +153,4 @@ def draw_command(args: argparse.Namespace) -> dict:
     net = resolve_network(args.network)
     values = parse_values(args.values) if args.values else None
     draw_network(net, args.output, values=values, style=args.style)
-    result = {"network": str(net), "output": args.output, "style": args.style}
-    if not args.json:
-        print(f"wrote {args.output}")
-        return None  # type: ignore[return-value]
-    return result
+    return {"network": str(net), "output": args.output, "style": args.style}

@@ -31,7 +31,22 @@ def default_cache_dir() -> Path:
 
 def frequency_responses(grid: ModelGrid, omega: np.ndarray | None = None,
                         cache_dir: str | Path | None = None) -> FrequencyResponseSet:
-    """The frequency-response set of ``grid`` (rad/s frequencies, default the design set)."""
+    """The frequency-response set of ``grid`` (rad/s frequencies, default the design set).
+
+    Parameters
+    ----------
+    grid : ModelGrid
+        The plant's linear models.
+    omega : numpy.ndarray, optional
+        Frequencies in rad/s (default the design frequencies).
+    cache_dir : str or Path, optional
+        Cache folder (default ``$SYNTH_CACHE_DIR`` or ``~/.cache/synth``).
+
+    Returns
+    -------
+    FrequencyResponseSet
+        G, P_front and P_rear on ``omega``, memory-mapped from the cache.
+    """
     omega = design_frequencies() if omega is None else np.asarray(omega, dtype=float)
     if grid.version == "unversioned":
         return FrequencyResponseSet.from_grid(grid, omega)

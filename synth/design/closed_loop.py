@@ -126,7 +126,7 @@ def _build_loop_data(grid: ModelGrid) -> LoopData:
 
 
 @dataclass(frozen=True)
-class CompensatorRealisation:
+class CompensatorRealization:
     """Y(s) = b_inf·s + D + C (sI − A)⁻¹ B, controllable canonical form (A: (n_c, n_c))."""
 
     b_inf: float
@@ -140,7 +140,7 @@ class CompensatorRealisation:
         return self.A.shape[0]
 
 
-def realise_admittance(num: np.ndarray, den: np.ndarray) -> CompensatorRealisation:
+def realize_admittance(num: np.ndarray, den: np.ndarray) -> CompensatorRealization:
     """State-space form of Y = num/den (highest power first), improper by at most one degree."""
     num = trim_leading(as_coefficients(num, "numerator"))
     den = trim_leading(as_coefficients(den, "denominator"))
@@ -160,14 +160,14 @@ def realise_admittance(num: np.ndarray, den: np.ndarray) -> CompensatorRealisati
     num = np.concatenate([np.zeros(max(nd + 1 - num.size, 0)), num])[-(nd + 1):]
     d_y = float(num[0])
     if nd == 0:
-        return CompensatorRealisation(b_inf, np.zeros((0, 0)), np.zeros(0), np.zeros(0), d_y)
+        return CompensatorRealization(b_inf, np.zeros((0, 0)), np.zeros(0), np.zeros(0), d_y)
     strictly = num[1:] - d_y * den[1:]             # numerator of the strictly proper part
     A = np.zeros((nd, nd))
     A[0, :] = -den[1:]
     A[1:, :-1] = np.eye(nd - 1)
     B = np.zeros(nd)
     B[0] = 1.0
-    return CompensatorRealisation(b_inf, A, B, strictly.copy(), d_y)
+    return CompensatorRealization(b_inf, A, B, strictly.copy(), d_y)
 
 
 def closed_loop_matrices(plant, num: np.ndarray, den: np.ndarray) -> np.ndarray:
@@ -175,7 +175,7 @@ def closed_loop_matrices(plant, num: np.ndarray, den: np.ndarray) -> np.ndarray:
 
     ``plant``: a ModelGrid, SteeringLoop or DesignProblem (see :func:`steering_loop`)."""
     data = loop_data(plant)
-    comp = realise_admittance(num, den)
+    comp = realize_admittance(num, den)
     m, n = data.b.shape
     nc = comp.order
     gain = _loop_gain(comp, data.cab)                        # (m,)
@@ -293,7 +293,7 @@ def _householder_to_e1(b: np.ndarray) -> np.ndarray:
     return np.eye(v.size) - (2.0 / (v @ v)) * np.outer(v, v)
 
 
-def observer_form(comp: CompensatorRealisation) -> CompensatorRealisation:
+def observer_form(comp: CompensatorRealization) -> CompensatorRealization:
     """The same admittance in observer-companion form: A upper Hessenberg (ones on the
     subdiagonal, −den in the last column), output from the last state (C = e_n)."""
     nc = comp.order
@@ -305,7 +305,7 @@ def observer_form(comp: CompensatorRealisation) -> CompensatorRealisation:
     A[:, -1] = -den_tail
     C = np.zeros(nc)
     C[-1] = 1.0
-    return CompensatorRealisation(comp.b_inf, A, comp.C[::-1].copy(), C, comp.D)
+    return CompensatorRealization(comp.b_inf, A, comp.C[::-1].copy(), C, comp.D)
 
 
 def closed_loop_hessenberg(plant, num: np.ndarray, den: np.ndarray,
@@ -321,7 +321,7 @@ def closed_loop_hessenberg(plant, num: np.ndarray, den: np.ndarray,
     if models is not None:
         idx = np.asarray(models, dtype=np.intp)
         H, beta, caq, ca2q, cab = H[idx], beta[idx], caq[idx], ca2q[idx], cab[idx]
-    comp = observer_form(realise_admittance(num, den))
+    comp = observer_form(realize_admittance(num, den))
     m, n = caq.shape
     nc = comp.order
     gain = _loop_gain(comp, cab)
@@ -337,7 +337,7 @@ def closed_loop_hessenberg(plant, num: np.ndarray, den: np.ndarray,
     return out
 
 
-def _loop_gain(comp: CompensatorRealisation, cab: np.ndarray) -> np.ndarray:
+def _loop_gain(comp: CompensatorRealization, cab: np.ndarray) -> np.ndarray:
     gain = 1.0 + comp.b_inf * cab
     if np.any(gain <= 1e-12):
         raise ParameterError("the inerter part of the admittance cancels the steer inertia "
@@ -445,3 +445,8 @@ def _executor() -> ThreadPoolExecutor:
         _EXECUTOR.append(ThreadPoolExecutor(max_workers=max(1, (os.cpu_count() or 2) - 1),
                                             thread_name_prefix="synth-eig"))
     return _EXECUTOR[0]
+
+
+#: Former spellings (kept: imported by other modules and scripts).
+CompensatorRealisation = CompensatorRealization
+realise_admittance = realize_admittance

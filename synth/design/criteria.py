@@ -46,7 +46,7 @@ from synth.lti import FrequencyResponseSet, design_frequencies
 __all__ = ["CRITERIA", "GAMMA", "ROADS", "JT_THRESHOLD", "OSCILLATORY_THRESHOLD", "CriterionResult",
            "JfResult", "StabilityResult", "check_compatible", "evaluate_admittance",
            "evaluate_network", "jf_from_response", "jt", "jt_from_eigenvalues",
-           "normalise_criterion", "stability", "stability_from_eigenvalues", "tan_phi",
+           "normalize_criterion", "stability", "stability_from_eigenvalues", "tan_phi",
            "tables_for"]
 
 #: Criteria understood by :func:`evaluate_admittance` / :func:`evaluate_network`.
@@ -147,6 +147,25 @@ def jf_from_response(Y: np.ndarray, fr: "FrequencyResponseSet | DesignProblem",
     returned; a vector with more than 5 % of its points in that set is redone in float64.
     ``precision="double"`` does everything in float64.  Either way the reported J is an
     exact double-precision value at the true maximiser.
+
+    Parameters
+    ----------
+    Y : numpy.ndarray
+        Y(jω) on the design frequencies (one row per design, or one vector).
+    fr : FrequencyResponseSet or DesignProblem
+        The plant's responses.
+    gamma : float, optional
+        J_f's Nyquist weight γ (default 16).
+    road : str, optional
+        ``"wheelbase"`` (both wheels, the rear delayed by wheelbase/speed; the
+        default) or ``"front"``.
+    precision : str, optional
+        ``"auto"``, or the kernel's floating-point precision.
+
+    Returns
+    -------
+    JfResult
+        J_f per design and where it is attained.
     """
     if precision not in ("auto", "double"):
         raise ParameterError(f"precision must be 'auto' or 'double', got {precision!r}")
@@ -284,7 +303,24 @@ def _ties(per_model: np.ndarray, J: float) -> list[int]:
 def stability(plant, num: np.ndarray, den: np.ndarray,
               rule: StabilityRule | None = None) -> StabilityVerdict:
     """The stability rule's verdict with admittance num/den in the loop, on ``plant``: a
-    DesignProblem (its rule unless ``rule`` is given) or a ModelGrid (built into one)."""
+    DesignProblem (its rule unless ``rule`` is given) or a ModelGrid (built into one).
+
+    Parameters
+    ----------
+    plant : ModelGrid or DesignProblem
+        The plant's linear models.
+    num : numpy.ndarray
+        Numerator coefficients of Y, highest power first (N·m·s/rad).
+    den : numpy.ndarray
+        Denominator coefficients, highest power first.
+    rule : StabilityRule, optional
+        The stability rule (default ``DEFAULT_RULE``, docs/stability_rule.md).
+
+    Returns
+    -------
+    StabilityVerdict
+        Admissible or not, the binding clause, trim, eigenvalue and margin.
+    """
     problem = as_problem(plant, rule=rule)
     ev = confirm_slow_violations(problem, num, den, closed_loop_eigenvalues(problem, num, den),
                                  problem.slow_bound, problem.rule)
@@ -294,7 +330,24 @@ def stability(plant, num: np.ndarray, den: np.ndarray,
 def jt(plant, num: np.ndarray, den: np.ndarray,
        rule: StabilityRule | None = None) -> CriterionResult:
     """J_t with admittance num/den in the loop on ``plant`` (a DesignProblem or ModelGrid;
-    see the module docstring)."""
+    see the module docstring).
+
+    Parameters
+    ----------
+    plant : ModelGrid or DesignProblem
+        The plant's linear models.
+    num : numpy.ndarray
+        Numerator coefficients of Y, highest power first (N·m·s/rad).
+    den : numpy.ndarray
+        Denominator coefficients, highest power first.
+    rule : StabilityRule, optional
+        The stability rule (default ``DEFAULT_RULE``, docs/stability_rule.md).
+
+    Returns
+    -------
+    CriterionResult
+        J_t (max tan φ over modes with Im λ > 4 rad/s), its worst mode and the verdict.
+    """
     problem = as_problem(plant, rule=rule)
     ev = confirm_slow_violations(problem, num, den, closed_loop_eigenvalues(problem, num, den),
                                  problem.slow_bound, problem.rule)
@@ -313,8 +366,38 @@ def evaluate_admittance(num: np.ndarray, den: np.ndarray, Y: np.ndarray | None,
     ``grid``: a :class:`~synth.design.problem.DesignProblem` (``fr`` and the settings are
     then its own unless given) or a ModelGrid with its ``fr``.  ``stable`` is the
     stability rule's verdict; for the "stability" criterion J is the rule's smallest
-    margin (1/s, ≥ 0 when admissible) and ``detail`` names the binding clause."""
-    criterion = normalise_criterion(criterion)
+    margin (1/s, ≥ 0 when admissible) and ``detail`` names the binding clause.
+
+    Parameters
+    ----------
+    num : numpy.ndarray
+        Numerator coefficients of Y, highest power first (N·m·s/rad).
+    den : numpy.ndarray
+        Denominator coefficients, highest power first.
+    Y : numpy.ndarray or None
+        Y(jω) on the design frequencies, if known (else computed from num/den).
+    grid : ModelGrid or DesignProblem
+        The plant's linear models, one per trim; a DesignProblem brings its own
+        responses, γ, road and rule.
+    fr : FrequencyResponseSet, optional
+        Responses of ``grid`` on the design frequencies (not needed with a
+        DesignProblem).
+    criterion : str, optional
+        ``"Jt"``, ``"Jf"`` or ``"stability"``.
+    gamma : float, optional
+        J_f's Nyquist weight γ (default 16).
+    road : str, optional
+        ``"wheelbase"`` (both wheels, the rear delayed by wheelbase/speed; the
+        default) or ``"front"``.
+    rule : StabilityRule, optional
+        The stability rule (default ``DEFAULT_RULE``, docs/stability_rule.md).
+
+    Returns
+    -------
+    CriterionResult
+        J, the worst case and the stability verdict.
+    """
+    criterion = normalize_criterion(criterion)
     problem = as_problem(grid, fr, gamma, road, rule)
     fr, gamma, road = problem.fr, problem.gamma, problem.road
     stab = stability(problem, num, den) if criterion != "Jt" else None
@@ -362,6 +445,33 @@ def evaluate_network(network: Any, values: Mapping[str, float] | np.ndarray,
 
     ``values``: {name: value} (k in N·m/rad, c in N·m·s/rad, b in kg·m²) or a vector in
     ``network.element_names`` order.  Values must be positive and finite.
+
+    Parameters
+    ----------
+    network : str or Network
+        SC-1 … SC-4 or a network.
+    values : mapping or numpy.ndarray
+        Element values by name (or in the network's order).
+    grid : ModelGrid or DesignProblem
+        The plant's linear models, one per trim; a DesignProblem brings its own
+        responses, γ, road and rule.
+    fr : FrequencyResponseSet, optional
+        Responses of ``grid`` on the design frequencies (not needed with a
+        DesignProblem).
+    criterion : str, optional
+        ``"Jt"``, ``"Jf"`` or ``"stability"``.
+    gamma : float, optional
+        J_f's Nyquist weight γ (default 16).
+    road : str, optional
+        ``"wheelbase"`` (both wheels, the rear delayed by wheelbase/speed; the
+        default) or ``"front"``.
+    rule : StabilityRule, optional
+        The stability rule (default ``DEFAULT_RULE``, docs/stability_rule.md).
+
+    Returns
+    -------
+    CriterionResult
+        J, the worst case and the stability verdict.
     """
     problem = as_problem(grid, fr, gamma, road, rule)
     num, den = network.admittance(values)
@@ -372,9 +482,13 @@ def evaluate_network(network: Any, values: Mapping[str, float] | np.ndarray,
     return evaluate_admittance(num, den, Y, problem, criterion=criterion)
 
 
-def normalise_criterion(name: str) -> str:
+def normalize_criterion(name: str) -> str:
     """'Jt', 'Jf' or 'stability' (case-insensitive); anything else raises ParameterError."""
     key = {"jt": "Jt", "jf": "Jf", "stability": "stability"}.get(str(name).strip().lower())
     if key is None:
         raise ParameterError(f"unsupported criterion {name!r}; supported: {list(CRITERIA)}")
     return key
+
+
+#: Former spelling (kept: :mod:`synth.design.sqp` and scripts import it).
+normalise_criterion = normalize_criterion

@@ -30,7 +30,7 @@ import numpy as np
 
 from synth.errors import ParameterError
 from synth.networks import HAND_DESIGNS, NAMED_NETWORKS, Biquadratic, Network, resolve_network
-from synth.networks.named import _normalise_name, sc2_from_natural
+from synth.networks.named import _normalize_name, sc2_from_natural
 
 #: The study's nominal steering damper (N·m·s/rad).
 NOMINAL_DAMPER = 6.944
@@ -295,10 +295,10 @@ def design_target(name_or_text: str | Network | Parameterisation) -> Parameteris
     if isinstance(name_or_text, Network):
         return NetworkParameterisation(name_or_text, label=_label_of(name_or_text))
     text = str(name_or_text)
-    if _normalise_name(text) in ("SC-5", "BIQUADRATIC"):
+    if _normalize_name(text) in ("SC-5", "BIQUADRATIC"):
         return BiquadraticParameterisation()
     network = resolve_network(text)
-    key = _normalise_name(text)
+    key = _normalize_name(text)
     return NetworkParameterisation(network, label=key if key in NAMED_NETWORKS else str(network))
 
 
@@ -332,3 +332,37 @@ def hand_start(target: Parameterisation) -> tuple[str, dict[str, float]]:
     if label == "SC-2":
         return "hand (ours)", sc2_from_natural(omega_n=33.8, zeta=0.5, k=236.0)
     return "generic", target.params(target.generic_start())
+
+
+def admittance_of(network: str, params: Mapping[str, float]) -> tuple:
+    """(num, den, response) of a network with element values, or of SC-5.
+
+    Parameters
+    ----------
+    network : str
+        SC-1 … SC-5 or a network string.
+    params : mapping of str to float
+        Element values (N·m/rad, N·m·s/rad, kg·m²); for SC-5 either the natural parameters
+        (k, omega1, omega2, zeta1, zeta2) or the coefficients a2, a1, a0, d2, d1, d0.
+
+    Returns
+    -------
+    tuple
+        ``(num, den, response)``: coefficients highest power first and a function of ω
+        (rad/s) giving Y(jω).
+
+    Raises
+    ------
+    ParameterError
+        For unknown or missing values, or an SC-5 that is not positive-real.
+    """
+    target = design_target(network)
+    if isinstance(target, BiquadraticParameterisation) and set(params) == {
+            "a2", "a1", "a0", "d2", "d1", "d0"}:
+        bq = Biquadratic.positive_real(**params)
+        return bq.numerator, bq.denominator, bq.frequency_response
+    z = target.z_from(params)
+    if isinstance(target, BiquadraticParameterisation):
+        target.biquadratic(z).require_positive_real()
+    num, den = target.admittance(z)
+    return num, den, lambda omega: target.response(z[None, :], omega)[0]

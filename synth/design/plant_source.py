@@ -14,7 +14,6 @@
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 from synth.design.cache import frequency_responses
@@ -74,11 +73,3 @@ def _responses_for(grid: ModelGrid, path: Path) -> FrequencyResponseSet:
         except (SynthError, OSError, KeyError, ValueError):
             pass
     return frequency_responses(grid)
-
-
-def add_plant_argument(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--plant", default=None, metavar="PLANT",
-        help="'synthetic' (test plant on the 560-trim grid), 'synthetic:small' (4x4 grid), or a "
-             "ModelGrid .npz path; default: the shipped calibrated GSX-R1000 plant "
-             "(synth/data/plant_gsxr1000.npz)")

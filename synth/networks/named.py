@@ -37,8 +37,24 @@ NAMED_NETWORKS = {
 
 
 def named_network(name: str) -> SeriesParallelNetwork:
-    """SC-1 … SC-4 as networks (case-insensitive, 'SC2' and 'sc-2' accepted)."""
-    key = _normalise_name(name)
+    """SC-1 … SC-4 as networks (case-insensitive, 'SC2' and 'sc-2' accepted).
+
+    Parameters
+    ----------
+    name : str
+        SC-1 … SC-4 (``SC2``, ``sc_2`` also accepted).
+
+    Returns
+    -------
+    SeriesParallelNetwork
+        The study's network of that name.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown name.
+    """
+    key = _normalize_name(name)
     if key not in NAMED_NETWORKS:
         raise ParameterError(f"unknown named network {name!r}; known: {sorted(NAMED_NETWORKS)} "
                              "(SC-5 is a family of admittances, not a network: see Biquadratic)")
@@ -47,7 +63,7 @@ def named_network(name: str) -> SeriesParallelNetwork:
     return net
 
 
-def _normalise_name(name: str) -> str:
+def _normalize_name(name: str) -> str:
     key = name.strip().upper().replace("_", "-")
     if key.startswith("SC") and not key.startswith("SC-"):
         key = "SC-" + key[2:]
@@ -55,8 +71,19 @@ def _normalise_name(name: str) -> str:
 
 
 def resolve_network(text: str):
-    """A network from a name (SC-1 … SC-4) or a network string / graph JSON."""
-    if _normalise_name(text) in NAMED_NETWORKS:
+    """A network from a name (SC-1 … SC-4) or a network string / graph JSON.
+
+    Parameters
+    ----------
+    text : str
+        SC-1 … SC-4 or a network in text.
+
+    Returns
+    -------
+    Network
+        The named network or the parsed one.
+    """
+    if _normalize_name(text) in NAMED_NETWORKS:
         return named_network(text)
     return parse(text)
 
@@ -167,6 +194,40 @@ class Biquadratic:
     def pr_margin(self) -> float:
         """a1 d1 − (√(a0 d2) − √(a2 d0))²: ≥ 0 iff PR (given non-negative coefficients)."""
         return self.a1 * self.d1 - (math.sqrt(self.a0 * self.d2) - math.sqrt(self.a2 * self.d0))**2
+
+    @classmethod
+    def positive_real(cls, a2: float, a1: float, a0: float, d2: float, d1: float, d0: float
+                      ) -> "Biquadratic":
+        """The SC-5 biquadratic of these coefficients, refused unless it is positive-real.
+
+        Parameters
+        ----------
+        a2, a1, a0, d2, d1, d0 : float
+            Numerator and denominator coefficients, highest power first (N·m·s/rad for the
+            admittance's gain).
+
+        Returns
+        -------
+        Biquadratic
+
+        Raises
+        ------
+        ParameterError
+            For a negative coefficient, an identically zero denominator, or a function
+            that fails the biquadratic PR test.
+        """
+        if min(a2, a1, a0, d2, d1, d0) < 0 or not (d2 > 0 or d1 > 0 or d0 > 0):
+            raise ParameterError("SC-5 coefficients must be non-negative with some d_i > 0")
+        bq = cls(a2, a1, a0, d2, d1, d0)
+        bq.require_positive_real()
+        return bq
+
+    def require_positive_real(self) -> None:
+        """Refuse a biquadratic that is not positive-real, naming the test's margin."""
+        margin = self.pr_margin()
+        if margin < -1e-12 * max(self.a1 * self.d1, 1e-300):
+            raise ParameterError(f"SC-5 must be positive-real: a1·d1 − (√(a0·d2) − √(a2·d0))² = "
+                                 f"{margin:.4g} < 0")
 
     def frequency_response(self, omega: np.ndarray) -> np.ndarray:
         sj = 1j * np.asarray(omega, dtype=float)

@@ -656,6 +656,21 @@ def parse(text: Union[str, Mapping]) -> Network:
     """Parse a network: a series-parallel string or the JSON graph form (text or dict).
 
     Raises :class:`~synth.errors.NetworkParseError` pointing at the offending character.
+
+    Parameters
+    ----------
+    text : str or mapping
+        ``s(...)``/``p(...)`` text, or the JSON graph form of a network.
+
+    Returns
+    -------
+    Network
+        A SeriesParallelNetwork or a GraphNetwork.
+
+    Raises
+    ------
+    NetworkParseError
+        Naming the position of the first error.
     """
     if isinstance(text, Mapping):
         return GraphNetwork.from_json(text)
@@ -669,7 +684,23 @@ def parse(text: Union[str, Mapping]) -> Network:
 def parse_values(text: str) -> dict[str, float]:
     """Parse ``"k=194.1,c=5.744,b=0.1699"`` into a dict; never evaluates input.
 
-    Every value must be a finite number and every name given once (ParameterError)."""
+    Every value must be a finite number and every name given once (ParameterError).
+
+    Parameters
+    ----------
+    text : str
+        ``"k=100,c=5,b=0.1"`` (names as in the network).
+
+    Returns
+    -------
+    dict of str to float
+        The values (k N·m/rad, c N·m·s/rad, b kg·m²).
+
+    Raises
+    ------
+    ParameterError
+        For a malformed item, a repeated name or a non-finite value.
+    """
     values: dict[str, float] = {}
     if not isinstance(text, str):
         raise ParameterError(f"element values must be text name=value,..., got {type(text).__name__}")

@@ -15,7 +15,20 @@ __all__ = ["build_paper", "describe_plant"]
 
 
 def describe_plant(spec: str | None, grid) -> dict:
-    """Provenance of the plant: kind (shipped, synthetic, file), version and grid extent."""
+    """Provenance of the plant: kind (shipped, synthetic, file), version and grid extent.
+
+    Parameters
+    ----------
+    spec : str or None
+        The ``--plant`` value.
+    grid : ModelGrid
+        The loaded grid.
+
+    Returns
+    -------
+    dict
+        Kind, description, version and extent of the grid.
+    """
     if spec in (None, ""):
         kind, description = "shipped", ("the shipped calibrated GSX-R1000-class plant "
                                          "(`synth/data/plant_gsxr1000.npz`)")
@@ -34,7 +47,28 @@ def describe_plant(spec: str | None, grid) -> dict:
 
 def build_paper(output: str | Path = "paper", mode: str = "full", plant: str | None = None,
                 jobs: int = 2, progress: bool = True, command: str | None = None) -> PaperResult:
-    """Regenerate the report folder ``output`` from scratch (see the module docstring)."""
+    """Regenerate the report folder ``output`` from scratch (see the module docstring).
+
+    Parameters
+    ----------
+    output : str or Path, optional
+        The report folder (emptied first).
+    mode : str, optional
+        ``"full"``, ``"quick"`` or ``"tiny"`` (the work per section).
+    plant : str, optional
+        As ``--plant``: None (the shipped plant), ``"synthetic"`` or a path.
+    jobs : int, optional
+        Worker processes for the search section.
+    progress : bool, optional
+        Show progress on stderr.
+    command : str, optional
+        The command line recorded in the report.
+
+    Returns
+    -------
+    PaperResult
+        Where the report went and the time of each section.
+    """
     settings = settings_for(mode, jobs=jobs)
     grid, fr = load_plant(plant)
     ctx = PaperContext(grid=grid, fr=fr, plant=describe_plant(plant, grid), settings=settings,

@@ -2,16 +2,16 @@
 
 Public surface::
 
-    realize(num, den, method="auto", reduce=None, band=None) -> Realisation
+    realize(num, den, method="auto", reduce=None, band=None) -> Realization
     METHODS, ALIASES              # the method names accepted
-    Realisation                   # network, values, method, element_count, verification_error, …
+    Realization                   # network, values, method, element_count, verification_error, …
     prepare(num, den)             # the validated target
     verify(network, values, num, den) -> relative error
 
 Every result is verified against its target at 200 log-spaced frequencies; a result worse
 than 1e-8 relative is an error, never returned.
 
-How it works: ``docs/design_notes.md``, "Realisation: the pipeline and the methods".
+How it works: ``docs/design_notes.md``, "Realization: the pipeline and the methods".
 
 Example (SC-3 hand design, Y = c s (s + k/c)/(s² + s c/b + k/b))::
 
@@ -21,6 +21,6 @@ Example (SC-3 hand design, Y = c s (s + k/c)/(s² + s c/b + k/b))::
 """
 
 from synth.realize.pipeline import ALIASES, METHODS, prepare, realize
-from synth.realize.result import Realisation, verify
+from synth.realize.result import Realisation, Realization, verify
 
-__all__ = ["realize", "Realisation", "METHODS", "ALIASES", "prepare", "verify"]
+__all__ = ["realize", "Realization", "Realisation", "METHODS", "ALIASES", "prepare", "verify"]

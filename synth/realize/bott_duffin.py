@@ -17,7 +17,7 @@ from synth.networks.elements import Kind
 from synth.networks.tree import Element, Node, Parallel, Series, flatten
 from synth.pr import min_real_part
 from synth.realize.rational import (
-    Builder, Immittance, combine, degree, finalise, remove_axis_poles,
+    Builder, Immittance, combine, degree, finalize, remove_axis_poles,
     remove_resonant_pair,
 )
 
@@ -277,7 +277,7 @@ def _count_bridges(node) -> int:
 def to_network(node, builder: Builder) -> tuple[Network, dict[str, float]]:
     """The built tree (possibly with Bridges) as a network with finalised element names."""
     if not _count_bridges(node):
-        node, values = finalise(flatten(node), builder)
+        node, values = finalize(flatten(node), builder)
         return SeriesParallelNetwork(node), values
     counts: dict[Kind, int] = {}
     values: dict[str, float] = {}

@@ -32,10 +32,10 @@ from synth.networks import SeriesParallelNetwork
 from synth.networks.elements import Kind
 from synth.networks.tree import Element, Node, Parallel, Series, flatten, leaves
 from synth.realize.bott_duffin import ZERO_RTOL, remove_minimum_real_part
-from synth.realize.rational import (Builder, Immittance, degree, finalise,
+from synth.realize.rational import (Builder, Immittance, degree, finalize,
                                     remove_axis_poles, remove_pole_at_infinity,
                                     remove_resonant_pair)
-from synth.realize.result import Realisation, verification_frequencies
+from synth.realize.result import Realization, verification_frequencies
 
 
 @dataclass(frozen=True)
@@ -173,10 +173,10 @@ def _describe(node: AnyNode) -> list[str]:
     return out
 
 
-def _finalise_mixed(node: AnyNode, builder: Builder) -> tuple[AnyNode, dict[str, float]]:
-    """Rename elements like :func:`finalise`, through Brune sections."""
+def _finalize_mixed(node: AnyNode, builder: Builder) -> tuple[AnyNode, dict[str, float]]:
+    """Rename elements like :func:`finalize`, through Brune sections."""
     if not _contains_section(node):
-        return finalise(flatten(node), builder)
+        return finalize(flatten(node), builder)
     counts: dict[Kind, int] = {}
 
     def rename(n: AnyNode) -> AnyNode:
@@ -193,11 +193,11 @@ def _finalise_mixed(node: AnyNode, builder: Builder) -> tuple[AnyNode, dict[str,
     return rename(node), values
 
 
-def brune(num, den) -> Realisation:
+def brune(num, den) -> Realization:
     """Brune realisation of the admittance num/den (see the module docstring)."""
     builder = Builder()
     node = _realise(Immittance.make(num, den, "Y"), builder, 0)
-    node, values = _finalise_mixed(node, builder)
+    node, values = _finalize_mixed(node, builder)
     omega = verification_frequencies(num, den)
     sj = 1j * omega
     target = np.polyval(num, sj) / np.polyval(den, sj)
@@ -205,11 +205,11 @@ def brune(num, den) -> Realisation:
     error = float(np.max(np.abs(got - target) / np.abs(target)))
     if not _contains_section(node):
         network = SeriesParallelNetwork(node)
-        return Realisation(network, values, "brune", error, (num, den),
+        return Realization(network, values, "brune", error, (num, den),
                            notes=["Brune: every cycle had a real zero on the axis; no transformer"])
     description = _describe(node)
     sections = len(description)
-    return Realisation(None, values, "brune", error, (num, den), needs_transformer=True,
+    return Realization(None, values, "brune", error, (num, den), needs_transformer=True,
                        notes=[f"Brune: {sections} section(s) need an ideal transformer (lever); "
                               "each counts 4 reactive elements (L1, L2, L3, C2)"] + description,
                        description=str(node), spice_text=_spice(node, values),

@@ -20,7 +20,7 @@ from synth.poly import strip_common_s, trim_leading
 from synth.realize.fit import fit_values, screen_starts, polish
 from synth.realize.nodal import NodalEvaluator
 from synth.realize.rational import Immittance, frequency_scale
-from synth.realize.result import VERIFY_RTOL, Realisation, verification_frequencies, verify
+from synth.realize.result import VERIFY_RTOL, Realization, verification_frequencies, verify
 import topologies
 
 STARTS = 4
@@ -254,7 +254,7 @@ def solve_values_cancelling(network: Network, num, den, seed: int = SEED):
 
 
 def catalogue(num, den, max_elements: int = MAX_ELEMENTS, series_parallel_only: bool = False,
-              cancellation: bool = True, **filters) -> Realisation:
+              cancellation: bool = True, **filters) -> Realization:
     """Smallest network up to ``max_elements`` elements realising num/den.
 
     ``cancellation=False`` searches exact candidates only (the networks whose generic
@@ -281,7 +281,7 @@ def catalogue(num, den, max_elements: int = MAX_ELEMENTS, series_parallel_only: 
             notes.append(f"catalogue: the network's generic admittance has degree "
                          f"{degree_of_support(network)}; at these values a common factor of "
                          f"degree {d} cancels (pole–zero cancellation)")
-        return Realisation(network, values, "catalogue", error, (f.num, f.den), notes=notes)
+        return Realization(network, values, "catalogue", error, (f.num, f.den), notes=notes)
     what = "exact or cancelling" if cancellation else "exact"
     if tried[0] + tried[1] == 0:
         raise NotPositiveRealError(f"catalogue: no network of at most {max_elements} elements can "

@@ -16,7 +16,7 @@ a fixed point, so mixed structures such as s(p(b1,b2),p(b3,s(k1,k2))) reduce ful
 two nodes (parallel), and two same-kind edges meeting at an internal node of degree two
 (series).  The merged element keeps the name of the first one merged.
 
-:func:`merge` applies this to a :class:`Realisation` and verifies the merged network:
+:func:`merge` applies this to a :class:`Realization` and verifies the merged network:
 its own response must equal the unmerged one at the verification frequencies within
 :data:`MERGE_RTOL` (exact sums lose only rounding) and match the target within the
 acceptance 1e-8; otherwise the unmerged result is kept, with a note saying why.
@@ -31,7 +31,7 @@ import numpy as np
 
 from synth.networks import GraphNetwork, Kind, Network, SeriesParallelNetwork
 from synth.networks.tree import Element, Node, Parallel, Series, flatten, leaves
-from synth.realize.result import VERIFY_RTOL, Realisation, response, verification_frequencies, verify
+from synth.realize.result import VERIFY_RTOL, Realization, response, verification_frequencies, verify
 
 #: Merged and unmerged networks must agree to this relative error (rounding of the sums).
 MERGE_RTOL = 1e-10
@@ -163,7 +163,7 @@ def _edge_order(g: nx.MultiGraph, a, b, key) -> tuple:
     return (g.get_edge_data(a, b)[key].get("order", 0), key)
 
 
-def merge(result: Realisation) -> Realisation:
+def merge(result: Realization) -> Realization:
     """``result`` with same-kind parallel/series elements merged and re-verified."""
     if result.network is None or result.element_count <= 1:
         return result

@@ -22,9 +22,9 @@ from synth.realize.fit import polish
 from synth.realize.ladder import cauer, foster
 from synth.realize.merge import merge
 from synth.realize.prune import prune
-from synth.realize.rational import finalise
+from synth.realize.rational import finalize
 from synth.realize.reduce import band_grid, reduce_target
-from synth.realize.result import VERIFY_RTOL, Realisation, flywheel_note, verify
+from synth.realize.result import VERIFY_RTOL, Realization, flywheel_note, verify
 from synth.realize.target import prepare
 
 #: Above this verification error (a tenth of the 1e-8 acceptance) a constructive result
@@ -38,13 +38,13 @@ ALIASES = {"bottduffin": "bott-duffin", "pantell": "bott-duffin-rpfg", "rpfg": "
            "bott-duffin-pantell": "bott-duffin-rpfg"}
 
 
-def _tree_result(method: str, num, den, build: Callable) -> Realisation:
+def _tree_result(method: str, num, den, build: Callable) -> Realization:
     node, _, builder = build(num, den)
-    node, values = finalise(flatten(node), builder)
+    node, values = finalize(flatten(node), builder)
     return _verified(method, SeriesParallelNetwork(node), values, num, den, [])
 
 
-def _verified(method: str, network, values: dict, num, den, notes: list[str]) -> Realisation:
+def _verified(method: str, network, values: dict, num, den, notes: list[str]) -> Realization:
     """The checked realisation, its values polished first if the match is not tight."""
     error = verify(network, values, num, den)
     if error > POLISH_ABOVE:
@@ -55,10 +55,10 @@ def _verified(method: str, network, values: dict, num, den, notes: list[str]) ->
         notes.append(f"element values polished by least squares: verification error "
                      f"{error:.2e} -> {new_error:.2e}")
         error = new_error
-    return _checked(Realisation(network, values, method, error, (num, den), notes=notes))
+    return _checked(Realization(network, values, method, error, (num, den), notes=notes))
 
 
-def _rpfg_result(num, den) -> Realisation:
+def _rpfg_result(num, den) -> Realization:
     network, values, bridges = bott_duffin_rpfg(num, den)
     notes = [f"Bott–Duffin with the RPFG bridge simplification: {bridges} of the Bott–Duffin "
              f"steps became bridges, one reactive element fewer each ({network.element_count} "
@@ -66,7 +66,7 @@ def _rpfg_result(num, den) -> Realisation:
     return _verified("bott-duffin-rpfg", network, values, num, den, notes)
 
 
-def _checked(r: Realisation) -> Realisation:
+def _checked(r: Realization) -> Realization:
     if not (r.verification_error <= VERIFY_RTOL):
         raise InfeasibleError(f"{r.method} realisation failed verification: relative error "
                               f"{r.verification_error:.3g} > {VERIFY_RTOL:g}: rounding accumulated "
@@ -85,14 +85,14 @@ def _cauer(form: int):
     return lambda n, d: cauer(n, d, form)
 
 
-def _best(results: list[Realisation], errors: list[str], method: str) -> Realisation:
+def _best(results: list[Realization], errors: list[str], method: str) -> Realization:
     if not results:
         raise NotPositiveRealError(f"{method}: " + "; ".join(dict.fromkeys(errors)))
     # Fewest elements, then fewest reactive elements, then smallest verification error.
     return min(results, key=lambda r: (r.element_count, r.reactive_count, r.verification_error))
 
 
-def _try_all(names: Sequence[str], num, den, method: str) -> Realisation:
+def _try_all(names: Sequence[str], num, den, method: str) -> Realization:
     results, errors = [], []
     for name in names:
         try:
@@ -102,7 +102,7 @@ def _try_all(names: Sequence[str], num, den, method: str) -> Realisation:
     return _best(results, errors, method)
 
 
-def _realize_one(method: str, num, den) -> Realisation:
+def _realize_one(method: str, num, den) -> Realization:
     if method in ("foster1", "foster2"):
         return _tree_result(f"foster {'I' if method[-1] == '1' else 'II'}", num, den,
                             _foster(int(method[-1])))
@@ -122,7 +122,7 @@ def _realize_one(method: str, num, den) -> Realisation:
 
 def realize(num, den, method: str = "auto", notes: bool = True,
             catalogue_elements: int = 6, reduce: float | None = None,
-            band: tuple[float, float] | None = None) -> Realisation:
+            band: tuple[float, float] | None = None) -> Realization:
     """Realise Y(s) = num/den (coefficients highest power first, N·m·s/rad) as a network.
 
     ``catalogue_elements`` bounds the catalogue search of ``auto`` (the ``catalogue``
@@ -145,6 +145,35 @@ def realize(num, den, method: str = "auto", notes: bool = True,
 
     Raises :class:`NotPositiveRealError` naming the violated condition for non-PR input
     and when the chosen method does not cover the function.
+
+    Parameters
+    ----------
+    num : array_like
+        Numerator coefficients, highest power first.
+    den : array_like
+        Denominator coefficients, highest power first.
+    method : str, optional
+        One of ``METHODS`` (or an alias in ``ALIASES``); ``"auto"``: the smallest
+        verified transformerless result.
+    notes : bool, optional
+        Add a flywheel-and-gearing note per inerter.
+    catalogue_elements : int, optional
+        Largest network the ``auto`` method's catalogue search tries.
+    reduce : float, optional
+        Relative tolerance for reducing a near-degenerate target first; None: no
+        reduction.
+    band : tuple of float, optional
+        (ω_lo, ω_hi) in rad/s over which ``reduce`` is measured.
+
+    Returns
+    -------
+    Realization
+        The verified network, its element values and notes.
+
+    Raises
+    ------
+    NotPositiveRealError
+        For a target that is not positive-real, or a method that does not cover it.
     """
     method = method.lower().replace("_", "-")
     method = ALIASES.get(method, method)
@@ -171,7 +200,7 @@ def realize(num, den, method: str = "auto", notes: bool = True,
     return result
 
 
-def _against_original(result: Realisation, reduction) -> Realisation:
+def _against_original(result: Realization, reduction) -> Realization:
     """Attach the reduction and the network's errors against the original target."""
     skipped = [s.describe() for s in reduction.steps if not s.applied]
     if not reduction.reduced:
@@ -196,7 +225,7 @@ def _against_original(result: Realisation, reduction) -> Realisation:
                    original_error=overall, notes=[*result.notes, note, *skipped])
 
 
-def _auto(num, den, catalogue_elements: int) -> Realisation:
+def _auto(num, den, catalogue_elements: int) -> Realization:
     """Smallest verified transformerless realisation among all methods.
 
     The constructive methods run first; the catalogue then searches only networks smaller

@@ -17,13 +17,13 @@ from dataclasses import replace
 import networkx as nx
 
 from synth.networks.network import GraphNetwork, Network
-from synth.realize.result import Realisation, verify
+from synth.realize.result import Realization, verify
 
 #: Pruned networks must match the target as well as any realisation must (relative).
 PRUNE_RTOL = 1e-8
 
 
-def prune(result: Realisation, rtol: float = PRUNE_RTOL) -> Realisation:
+def prune(result: Realization, rtol: float = PRUNE_RTOL) -> Realization:
     """``result`` with every removable element shorted or opened (see the module doc)."""
     if result.network is None or len(result.values) <= 1:
         return result

@@ -262,7 +262,7 @@ def remove_axis_poles(f: Immittance, builder: Builder) -> tuple[list[Node], Immi
     return parts, f
 
 
-def finalise(node: Node, builder: Builder) -> tuple[Node, dict[str, float]]:
+def finalize(node: Node, builder: Builder) -> tuple[Node, dict[str, float]]:
     """Rename provisional elements k_1, c_2, … to k1, k2, c (numbered per kind in order)."""
     leaf_list = list(leaves(node))
     totals: dict[Kind, int] = {}

@@ -43,7 +43,26 @@ def verification_frequencies(num, den, points: int = VERIFY_POINTS) -> np.ndarra
 
 
 def verify(network: Network, values: dict[str, float], num, den, omega=None) -> float:
-    """max over ω of |Y_net(jω) − Y(jω)| / |Y(jω)| (see the module docstring)."""
+    """max over ω of |Y_net(jω) − Y(jω)| / |Y(jω)| (see the module docstring).
+
+    Parameters
+    ----------
+    network : Network
+        The realised network.
+    values : dict of str to float
+        Its element values (N·m/rad, N·m·s/rad, kg·m²).
+    num : array_like
+        Numerator coefficients, highest power first.
+    den : array_like
+        Denominator coefficients, highest power first.
+    omega : array_like, optional
+        Frequencies (rad/s); default the 200 verification frequencies.
+
+    Returns
+    -------
+    float
+        The largest relative error of the network's admittance against num/den.
+    """
     omega = verification_frequencies(num, den) if omega is None else np.asarray(omega, float)
     sj = 1j * omega
     target = np.polyval(num, sj) / np.polyval(den, sj)
@@ -74,7 +93,7 @@ def flywheel_note(name: str, b: float, j: float = FLYWHEEL_J) -> str:
 
 
 @dataclass
-class Realisation:
+class Realization:
     """A network that realises a target admittance, with its check.
 
     ``network`` is ``None`` only for a Brune realisation that needs an ideal transformer
@@ -160,3 +179,7 @@ class Realisation:
             "notes": list(self.notes),
             "description": self.description,
         }
+#: Former spelling (kept: public name).
+Realisation = Realization
+
+

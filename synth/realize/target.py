@@ -13,7 +13,25 @@ __all__ = ["prepare"]
 
 
 def prepare(num, den) -> tuple[np.ndarray, np.ndarray]:
-    """Validated, reduced target (den monic); refuses non-PR input naming the condition."""
+    """Validated, reduced target (den monic); refuses non-PR input naming the condition.
+
+    Parameters
+    ----------
+    num : array_like
+        Numerator coefficients, highest power first.
+    den : array_like
+        Denominator coefficients, highest power first.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        (num, den) reduced, the denominator monic.
+
+    Raises
+    ------
+    NotPositiveRealError
+        For Y ≡ 0 or a function that is not positive-real.
+    """
     num = as_coefficients(num, "numerator")
     den = as_coefficients(den, "denominator")
     if not np.any(den):

@@ -97,7 +97,7 @@ def reductions(network: Network) -> list[Reduction]:
         limit = "open" if parent_type is T.Parallel else "short"
         counter = iter(range(10_000))
         origin: dict[str, _Part] = {}
-        reduced = _normalise(_without(root, leaf.name), origin, counter)
+        reduced = _normalize(_without(root, leaf.name), origin, counter)
         if reduced is None:
             continue
         net = SeriesParallelNetwork(reduced)
@@ -121,13 +121,13 @@ def _without(node: T.Node, name: str) -> T.Node | None:
     return type(node)(kids) if kids else None
 
 
-def _normalise(node: T.Node | None, origin: dict[str, _Part], counter) -> T.Node | None:
+def _normalize(node: T.Node | None, origin: dict[str, _Part], counter) -> T.Node | None:
     """Collapse, flatten and merge like elements, bottom-up (records merges in ``origin``)."""
     if node is None or isinstance(node, T.Element):
         return node
     kids: list[T.Node] = []
     for child in node.children:
-        child = _normalise(child, origin, counter)
+        child = _normalize(child, origin, counter)
         if type(child) is type(node):
             kids.extend(child.children)
         elif child is not None:

@@ -48,6 +48,24 @@ def build_report(store_path: str | Path, *, top: int = 20, plant_version: str | 
     ``pareto``, ``best_per_element_count``, ``counts``, and with ``out_dir`` ``plot`` and
     ``winners`` (netlists and drawings of the ``winners`` best networks of the Pareto front:
     its lowest-J end, fewest elements first; ``winners=None``: the whole front).
+
+    Parameters
+    ----------
+    store_path : str or Path
+        The result store (opened read-only).
+    top : int, optional
+        Rows of the ranking.
+    plant_version, criterion, settings_key : str, optional
+        Which scope to report (default: the only one).
+    out_dir : str or Path, optional
+        Folder for the plot, netlists and drawings.
+    winners : int, optional
+        How many of the best networks to export.
+
+    Returns
+    -------
+    dict
+        Ranking, Pareto front, references and exported files.
     """
     if not Path(store_path).exists():
         raise ReportError(f"no result store at {store_path}")

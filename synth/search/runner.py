@@ -302,6 +302,32 @@ def run_search(spec: SearchSpec, grid: ModelGrid, store_path: str | Path, *,
     ``families`` defaults to :func:`enumerate_families`; ``fr`` to the grid's response at
     the design frequencies.  Ctrl-C abandons running work, closes the run as
     "interrupted" and returns the summary with ``interrupted=True``.
+
+    Parameters
+    ----------
+    spec : SearchSpec
+        What to search: sizes, kinds, criterion, optimiser, starts.
+    grid : ModelGrid
+        The plant's linear models.
+    store_path : str or Path
+        The SQLite result store (created, or resumed).
+    engine : str, optional
+        ``"local"`` (process pool), ``"serial"`` or ``"dask"``.
+    jobs : int, optional
+        Worker processes of the local engine.
+    scheduler : str, optional
+        Dask scheduler address (default: a loopback cluster).
+    progress : bool, optional
+        Show progress bars on stderr.
+    families : iterable, optional
+        The families to search (default: the enumerator's for ``spec``).
+    fr : FrequencyResponseSet, optional
+        Responses of ``grid`` (default: from the cache).
+
+    Returns
+    -------
+    SearchSummary
+        What was computed, skipped and found; ``to_dict()`` and ``text()``.
     """
     check_engine_options(engine, jobs)          # before the store or the plant cache
     fr = FrequencyResponseSet.from_grid(grid) if fr is None else fr

@@ -6,7 +6,7 @@ import pytest
 import scipy.signal
 from hypothesis import given, settings, strategies as st
 
-from synth.design.closed_loop import closed_loop_eigenvalues, realise_admittance
+from synth.design.closed_loop import closed_loop_eigenvalues, realize_admittance
 from synth.errors import ParameterError
 from synth.networks import HAND_DESIGNS, parse, resolve_network
 
@@ -26,7 +26,7 @@ def match_sorted(a, b):
                                      ([1.0, 2.0, 3.0], [1.0, 5.0, 7.0]),
                                      ([0.5, 2.0, 3.0], [1.0, 7.0])])
 def test_realisation_reproduces_admittance(num, den):
-    r = realise_admittance(np.array(num), np.array(den))
+    r = realize_admittance(np.array(num), np.array(den))
     s = np.array([0.3j, 2.0 + 5j, 40j])
     direct = np.polyval(num, s) / np.polyval(den, s)
     if r.order:
@@ -38,7 +38,7 @@ def test_realisation_reproduces_admittance(num, den):
 
 def test_too_improper_rejected():
     with pytest.raises(ParameterError, match="improper"):
-        realise_admittance(np.array([1.0, 0.0, 0.0]), np.array([1.0]))
+        realize_admittance(np.array([1.0, 0.0, 0.0]), np.array([1.0]))
 
 
 def test_proper_case_matches_python_control(grid):
@@ -119,7 +119,7 @@ def test_hessenberg_form_is_hessenberg_and_similar(padded_grid, text, values):
 
 
 def test_observer_form_reproduces_admittance():
-    comp = observer_form(realise_admittance(np.array([0.5, 2.0, 3.0, 1.0]),
+    comp = observer_form(realize_admittance(np.array([0.5, 2.0, 3.0, 1.0]),
                                             np.array([1.0, 7.0, 2.0])))
     assert np.all(np.tril(comp.A, -2) == 0) and comp.C.tolist() == [0.0, 1.0]
     s = np.array([0.3j, 2.0 + 5j, 40j])

@@ -17,7 +17,7 @@ from synth.design.convex import (
 )
 from synth.design.convex.families import network_family, pr_family
 from synth.design.convex.iterative import (
-    StepModel, _scale, linearise, problem_for, run_convex, solve_step, _violations, _worst,
+    StepModel, _scale, linearize, problem_for, run_convex, solve_step, _violations, _worst,
 )
 from synth.design.criteria import evaluate_admittance
 from synth.errors import InfeasibleError, ParameterError
@@ -116,7 +116,7 @@ def test_constraint_generation_ends_feasible_for_all_rows(grid, fr, damper, kind
     num, den = family.damper_like(damper[0], prob.omega_s)
     n, d = _scale(num, prob.omega_s), _scale(den, prob.omega_s)
     n, d = n / np.abs(d).max(), d / np.abs(d).max()
-    lin = linearise(prob, n, d)
+    lin = linearize(prob, n, d)
     model = StepModel(kind, family, settings, prob.hurwitz_V)
     sol, _, rounds, _, _ = solve_step(model, prob, lin, family,
                                       _worst(lin.ratios.ravel(), 4), np.zeros(0, int),

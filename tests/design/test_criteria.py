@@ -7,7 +7,7 @@ from hypothesis import given, settings, strategies as st
 
 from synth.design.cache import frequency_responses
 from synth.design.criteria import (
-    GAMMA, evaluate_network, jf_from_response, jt, normalise_criterion, stability,
+    GAMMA, evaluate_network, jf_from_response, jt, normalize_criterion, stability,
 )
 from synth.errors import ParameterError
 from synth.lti import FrequencyResponseSet
@@ -122,7 +122,7 @@ def test_evaluate_worst_case_fields(grid, fr):
 
 def test_unsupported_criterion_and_mismatched_cache(grid, fr):
     with pytest.raises(ParameterError, match="unsupported criterion"):
-        normalise_criterion("H2")
+        normalize_criterion("H2")
     other = FrequencyResponseSet.from_grid(synthetic_grid((0, 45), (10, 70)))
     with pytest.raises(ParameterError, match="does not belong"):
         evaluate_network(parse("c"), {"c": 7.0}, grid, other, "Jf")

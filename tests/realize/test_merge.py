@@ -138,12 +138,12 @@ def test_merging_a_graph_keeps_the_admittance_and_never_adds_elements(net, logs)
 
 def test_merge_of_a_realisation_is_verified_and_noted():
     from synth.realize.merge import merge
-    from synth.realize.result import Realisation, verify
+    from synth.realize.result import Realization, verify
 
     net = parse("s(p(b1,b2),p(k1,c1),s(c2,c3))")
     values = {"b1": 0.25, "b2": 0.75, "k1": 100.0, "c1": 3.0, "c2": 4.0, "c3": 4.0}
     num, den = net.admittance(values)
-    r = Realisation(net, values, "test", verify(net, values, num, den), (num, den))
+    r = Realization(net, values, "test", verify(net, values, num, den), (num, den))
     m = merge(r)
     assert str(m.network) == "s(b1,p(k1,c1),c2)" and m.values["b1"] == 1.0
     assert m.values["c2"] == 2.0 and m.verification_error <= 1e-8
@@ -155,14 +155,14 @@ def test_merge_accepts_a_graph_whose_nodal_evaluation_loses_digits():
     # determinants cancel and lose 1e-5 relative, which the 1e-10 merge check, made by
     # nodal analysis, used to reject.  The networks' own algebra is exact to rounding.
     from synth.realize.merge import merge
-    from synth.realize.result import Realisation
+    from synth.realize.result import Realization
 
     net = GraphNetwork.from_json({"terminals": [0, 1], "edges": [
         [0, 1, "k0"], [0, 1, "k1"], [0, 3, "k6"], [1, 4, "k7"], [3, 4, "b8"], [0, 5, "k9"],
         [5, 1, "b10"]]})
     values = {n: 1.0 for n in net.element_names} | {"b8": 10.0, "k9": 1e4, "b10": 1e-4}
     num, den = net.admittance(values)
-    r = Realisation(net, values, "test", 0.0, (num, den))
+    r = Realization(net, values, "test", 0.0, (num, den))
     m = merge(r)
     assert str(m.network) == "p(k0,s(k9,b10),s(k7,b8))"
     assert m.values["k0"] == 2.0 and m.values["k7"] == 0.5

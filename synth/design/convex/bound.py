@@ -95,6 +95,47 @@ def order_bound(grid: ModelGrid, fr: FrequencyResponseSet, orders: Iterable[int]
     ``extra_classes``: the extra notch/random start slots of
     :func:`~synth.design.convex.optimize.generated_starts` at degrees 1 and 2 (above, degree
     n − 1's optimum carries its basin).
+
+    Parameters
+    ----------
+    grid : ModelGrid or DesignProblem
+        The plant's linear models, one per trim; a DesignProblem brings its own
+        responses, γ, road and rule.
+    fr : FrequencyResponseSet, optional
+        Responses of ``grid`` on the design frequencies (not needed with a
+        DesignProblem).
+    orders : iterable of int, optional
+        The McMillan degrees of the curve.
+    gamma : float, optional
+        J_f's Nyquist weight γ (default 16).
+    road : str, optional
+        ``"wheelbase"`` (both wheels, the rear delayed by wheelbase/speed; the
+        default) or ``"front"``.
+    settings : ConvexSettings, optional
+        Step and stopping settings of the convex method.
+    restarts : int, optional
+        Generated starts per degree kept after screening, minus one.
+    starts : sequence, optional
+        Extra starts of any degree ≤ n.
+    saturation_tol : float, optional
+        Relative improvement below which the curve saturates.
+    sqp : str, result or None, optional
+        The SQP SC-5 start: "auto", "run", "hand", a result or None.
+    network_optima : sequence of str, optional
+        Fixed-structure networks whose optima start degree ≥ 2.
+    seed : int, optional
+        Seed of the random starts.
+    keep : int, optional
+        Starts continued after screening besides the forced ones.
+    pr_balance : str, optional
+        Overrides ``settings.pr_balance``.
+    extra_classes : bool, optional
+        The extra notch/random start slots at degrees 1 and 2.
+
+    Returns
+    -------
+    OrderCurve
+        Verified designs per degree: upper bounds on the best achievable J_f.
     """
     settings = settings or ConvexSettings()
     # keep 4 after screening besides the forced starts: a continuation start screens best
@@ -178,6 +219,33 @@ def order_chain(grid: ModelGrid, fr: FrequencyResponseSet, order: int, *,
     degree.  Raises :class:`~synth.errors.InfeasibleError` if some degree has no
     stabilising start, :class:`~synth.errors.ParameterError` for an ``order`` that is not
     an integer in 1 … 12.
+
+    Parameters
+    ----------
+    grid : ModelGrid or DesignProblem
+        The plant's linear models, one per trim; a DesignProblem brings its own
+        responses, γ, road and rule.
+    fr : FrequencyResponseSet, optional
+        Responses of ``grid`` on the design frequencies (not needed with a
+        DesignProblem).
+    order : int
+        Highest McMillan degree N.
+    full : bool, optional
+        The curve's settings, with the SQP and network starts.
+    settings : ConvexSettings, optional
+        Step and stopping settings of the convex method.
+    seed : int, optional
+        Seed of the random starts.
+    gamma : float, optional
+        J_f's Nyquist weight γ (default 16).
+    road : str, optional
+        ``"wheelbase"`` (both wheels, the rear delayed by wheelbase/speed; the
+        default) or ``"front"``.
+
+    Returns
+    -------
+    OrderCurve
+        One chain of degrees 1 … N (each degree starts from the previous optimum).
     """
     if isinstance(order, bool) or not isinstance(order, (int, np.integer)) \
             or not 1 <= order <= 12:
@@ -209,6 +277,29 @@ def order_best(grid: ModelGrid, fr: FrequencyResponseSet, order: int, *,
     every model, J_f by the criteria module): an upper bound on the optimum.  ``settings``
     default: :class:`ConvexSettings` without its wall-clock limit (runs stop on their step
     count and tolerance only, so the answer does not depend on the load).
+
+    Parameters
+    ----------
+    grid : ModelGrid or DesignProblem
+        The plant's linear models, one per trim; a DesignProblem brings its own
+        responses, γ, road and rule.
+    fr : FrequencyResponseSet, optional
+        Responses of ``grid`` on the design frequencies (not needed with a
+        DesignProblem).
+    order : int
+        Highest McMillan degree N.
+    settings : ConvexSettings, optional
+        Step and stopping settings of the convex method.
+    gamma : float, optional
+        J_f's Nyquist weight γ (default 16).
+    road : str, optional
+        ``"wheelbase"`` (both wheels, the rear delayed by wheelbase/speed; the
+        default) or ``"front"``.
+
+    Returns
+    -------
+    OrderCurve
+        For each degree 1 … N the better of the direct and balanced chains' designs.
     """
     if isinstance(order, bool) or not isinstance(order, (int, np.integer)) \
             or not 1 <= order <= 12:

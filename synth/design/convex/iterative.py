@@ -227,7 +227,7 @@ def _unscale(p: np.ndarray, omega_s: float) -> np.ndarray:
 
 # ---------------------------------------------------------------------------- linearisation
 @dataclass(frozen=True)
-class Linearisation:
+class Linearization:
     """Everything a step needs about the iterate: u = conj(ψ_k)/(row scale), |D_k|, J_k."""
 
     n: np.ndarray
@@ -241,14 +241,14 @@ class Linearisation:
     balance: float = 1.0    # geometric mean of |Y_k(jω_f)| over the band (scaled units)
 
 
-def linearise(prob: Problem, n: np.ndarray, d: np.ndarray) -> Linearisation:
+def linearize(prob: Problem, n: np.ndarray, d: np.ndarray) -> Linearization:
     Dv, Nv, psi = prob.perf.psi(n, d)
     ratios = prob.perf.weight * np.abs(Dv)[None, :] / np.abs(psi)
     J = float(ratios.max())
     u_perf = np.conj(psi) / (np.abs(psi) * prob.perf.weight * np.abs(Dv)[None, :] / J)
     _, _, psis = prob.stab.psi(n, d)
     Ds = prob.hurwitz_V @ d
-    return Linearisation(n, d, J, u_perf, np.abs(Dv), np.conj(psis) / np.abs(psis) ** 2,
+    return Linearization(n, d, J, u_perf, np.abs(Dv), np.conj(psis) / np.abs(psis) ** 2,
                          np.conj(Ds) / np.abs(Ds) ** 2, ratios, _balance(Nv, Dv))
 
 
@@ -411,7 +411,7 @@ def _fill(param: cp.Parameter, rows: np.ndarray, pad: float = 0.0) -> None:
 
 
 # ---------------------------------------------------------------------------- one step
-def _violations(prob: Problem, lin: Linearisation, n: np.ndarray, d: np.ndarray, tau: float,
+def _violations(prob: Problem, lin: Linearization, n: np.ndarray, d: np.ndarray, tau: float,
                 eps: float) -> tuple[np.ndarray, np.ndarray]:
     """Violations (positive: violated) of every performance and stability row at (n, d)."""
     Dv, _, psi = prob.perf.psi(n, d)
@@ -433,7 +433,7 @@ def _worst(v: np.ndarray, count: int) -> np.ndarray:
     return np.argpartition(-v, count - 1)[:count]
 
 
-def solve_step(model: StepModel, prob: Problem, lin: Linearisation, family: DesignFamily,
+def solve_step(model: StepModel, prob: Problem, lin: Linearization, family: DesignFamily,
                active: np.ndarray, active_s: np.ndarray, radius: float,
                settings: ConvexSettings) -> tuple[tuple | None, float, int, np.ndarray, np.ndarray]:
     """One step by constraint generation; returns ((n, d, τ) or None, solver seconds,
@@ -482,7 +482,7 @@ def solve_step(model: StepModel, prob: Problem, lin: Linearisation, family: Desi
     return sol, solve_s, rounds, keep, keep_s
 
 
-def _set_pr_parameters(model: StepModel, lin: Linearisation, family: DesignFamily) -> None:
+def _set_pr_parameters(model: StepModel, lin: Linearization, family: DesignFamily) -> None:
     m = model.m
     if model.kind == "block":
         return
@@ -509,7 +509,7 @@ def _set_pr_parameters(model: StepModel, lin: Linearisation, family: DesignFamil
         model.fam[side + "G"].value = G / max(np.abs(G).max(), 1e-300)
 
 
-def _hurwitz_rows(model: StepModel, lin: Linearisation) -> np.ndarray:
+def _hurwitz_rows(model: StepModel, lin: Linearization) -> np.ndarray:
     """Rows of Re(D(jω)/D_k(jω)) on the stability frequencies."""
     return (lin.u_hurwitz[:, None] * model.Vs).real
 
@@ -538,7 +538,7 @@ def run_convex(grid: ModelGrid, fr: FrequencyResponseSet, family: DesignFamily,
     ok, why = _admissible(grid, prob, n, d)
     if not ok:
         raise InfeasibleError(f"the start is not admissible: {why}")
-    lin = linearise(prob, n, d)
+    lin = linearize(prob, n, d)
     run = ConvexRun(num=np.empty(0), den=np.empty(0), J=lin.J, J_start=lin.J)
     kinds = ("Y", "1/Y") if (settings.steps == "alternate" or family.fixed_structure) \
         else ("joint",)
@@ -562,7 +562,7 @@ def run_convex(grid: ModelGrid, fr: FrequencyResponseSet, family: DesignFamily,
             n, d = accepted
             lead = np.abs(d).max()
             n, d = n / lead, d / lead
-            lin = linearise(prob, n, d)
+            lin = linearize(prob, n, d)
             radius = (min(2 * radius, settings.max_trust_radius) if alpha == 1.0
                       else max(radius * alpha, settings.min_trust_radius))
         run.steps.append(StepRecord(kind, lin.J, solve_s, rounds, int(active[kind].size),
@@ -603,7 +603,7 @@ def screen_starts(grid: ModelGrid, prob: Problem, family: DesignFamily,
     return [ok[i] for i in picks]
 
 
-def _line_search(grid: ModelGrid, prob: Problem, lin: Linearisation, sol: tuple | None,
+def _line_search(grid: ModelGrid, prob: Problem, lin: Linearization, sol: tuple | None,
                  settings: ConvexSettings) -> tuple[tuple | None, float]:
     """First of x_k + α(x* − x_k), α = 1, ½, … that is PR, stable and no worse in J_f."""
     if sol is None:

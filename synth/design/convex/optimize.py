@@ -25,7 +25,7 @@ from synth.design.convex.starts import (
 )
 from synth.design.convex.structured import run_structured
 from synth.design.criteria import (
-    evaluate_admittance, jf_from_response, normalise_criterion, stability,
+    evaluate_admittance, jf_from_response, normalize_criterion, stability,
 )
 from synth.design.parameterisation import design_target, hand_start
 from synth.design.problem import as_problem
@@ -82,7 +82,25 @@ class ConvexResult:
 
 
 def family_for(network: Any = None, order: int | None = None) -> DesignFamily:
-    """The searched family: ``order`` → all PR of that degree; "SC-5" → order 2; SC-2…4."""
+    """The searched family: ``order`` → all PR of that degree; "SC-5" → order 2; SC-2…4.
+
+    Parameters
+    ----------
+    network : str or Network, optional
+        SC-2 … SC-5, or a network equal to one of SC-2 … SC-4.
+    order : int, optional
+        A McMillan degree instead of a network.
+
+    Returns
+    -------
+    DesignFamily
+        The searched family.
+
+    Raises
+    ------
+    ParameterError
+        For both or neither argument, or an unsupported network.
+    """
     if order is not None:
         if network not in (None, ""):
             raise ParameterError("give either a network or --order, not both")
@@ -131,6 +149,29 @@ def damper_scan(grid: ModelGrid, fr: FrequencyResponseSet, gamma: float | None =
     the size of the plant's own steer impedance).  J_f of all scanned dampers is computed
     in one batched call; eigenvalues are computed in increasing J_f until the first
     stable damper, which is therefore the best stabilising one on the scan.
+
+    Parameters
+    ----------
+    grid : ModelGrid or DesignProblem
+        The plant's linear models, one per trim; a DesignProblem brings its own
+        responses, γ, road and rule.
+    fr : FrequencyResponseSet, optional
+        Responses of ``grid`` on the design frequencies (not needed with a
+        DesignProblem).
+    gamma : float, optional
+        J_f's Nyquist weight γ (default 16).
+    road : str, optional
+        ``"wheelbase"`` (both wheels, the rear delayed by wheelbase/speed; the
+        default) or ``"front"``.
+    count : int, optional
+        Dampers on the log scan.
+    rule : StabilityRule, optional
+        The stability rule (default ``DEFAULT_RULE``, docs/stability_rule.md).
+
+    Returns
+    -------
+    DamperScan
+        The best stabilising damper (N·m·s/rad) and its J_f, or the least unstable one.
     """
     design = as_problem(grid, fr, gamma, road, rule)
     fr = design.fr
@@ -176,6 +217,34 @@ def best_damper(grid: ModelGrid, fr: FrequencyResponseSet, gamma: float | None =
     """(c, J_f) of the best stabilising pure damper (see :func:`damper_scan`).
 
     Raises InfeasibleError if no scanned damper stabilises the grid.
+
+    Parameters
+    ----------
+    grid : ModelGrid or DesignProblem
+        The plant's linear models, one per trim; a DesignProblem brings its own
+        responses, γ, road and rule.
+    fr : FrequencyResponseSet, optional
+        Responses of ``grid`` on the design frequencies (not needed with a
+        DesignProblem).
+    gamma : float, optional
+        J_f's Nyquist weight γ (default 16).
+    road : str, optional
+        ``"wheelbase"`` (both wheels, the rear delayed by wheelbase/speed; the
+        default) or ``"front"``.
+    count : int, optional
+        Dampers on the log scan.
+    rule : StabilityRule, optional
+        The stability rule (default ``DEFAULT_RULE``, docs/stability_rule.md).
+
+    Returns
+    -------
+    tuple of float
+        (c in N·m·s/rad, J_f).
+
+    Raises
+    ------
+    InfeasibleError
+        If no scanned damper stabilises the grid.
     """
     scan = damper_scan(grid, fr, gamma, road, count, rule)
     if not scan.stable:
@@ -231,6 +300,51 @@ def optimize_convex(network: Any = None, grid: ModelGrid | None = None,
     J_f, the result is never worse than any start that is run, in particular the SQP
     result.  Raises InfeasibleError naming what was tried when no start stabilises.
     Only ``criterion="Jf"`` is convex here.
+
+    Parameters
+    ----------
+    network : str or Network, optional
+        "SC-2", "SC-3", "SC-4" (fixed structure) or "SC-5" (all PR biquadratics);
+        None with ``order``.
+    grid : ModelGrid or DesignProblem
+        The plant's linear models, one per trim; a DesignProblem brings its own
+        responses, γ, road and rule.
+    fr : FrequencyResponseSet, optional
+        Responses of ``grid`` on the design frequencies (not needed with a
+        DesignProblem).
+    criterion : str, optional
+        Only ``"Jf"`` is convex here.
+    order : int, optional
+        McMillan degree n: all PR admittances of degree ≤ n.
+    starts : sequence, optional
+        Extra starts, (num, den) or (network, values) pairs; always run.
+    gamma : float, optional
+        J_f's Nyquist weight γ (default 16).
+    road : str, optional
+        ``"wheelbase"`` (both wheels, the rear delayed by wheelbase/speed; the
+        default) or ``"front"``.
+    restarts : int, optional
+        Generated starts kept after screening, minus one.
+    settings : ConvexSettings, optional
+        Step and stopping settings of the convex method.
+    sqp : str, OptimizationResult, dict or None, optional
+        The SQP warm start: "auto", "run", "hand", a result, or None.
+    seed : int, optional
+        Seed of the random PR starts.
+    rule : StabilityRule, optional
+        The stability rule (default ``DEFAULT_RULE``, docs/stability_rule.md).
+
+    Returns
+    -------
+    ConvexResult
+        The best verified design (physical coefficients, highest power first).
+
+    Raises
+    ------
+    InfeasibleError
+        When no start is admissible.
+    ParameterError
+        For a bad network, order or criterion.
     """
     if grid is None:
         raise ParameterError("optimize_convex needs the model grid and its frequency responses")
@@ -239,7 +353,7 @@ def optimize_convex(network: Any = None, grid: ModelGrid | None = None,
         raise ParameterError("optimize_convex needs the model grid and its frequency responses")
     # the design problem stands for the grid below: its loop and bounds are built once
     grid, fr, gamma, road, rule = design, design.fr, design.gamma, design.road, design.rule
-    if normalise_criterion(criterion) != "Jf":
+    if normalize_criterion(criterion) != "Jf":
         raise ParameterError("the convex method minimises J_f only; J_t stays with "
                              "--method sqp (see synth.design.convex.bound, 'J_t')")
     family = family_for(network, order)

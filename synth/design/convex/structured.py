@@ -34,7 +34,7 @@ import numpy as np
 from synth.design.convex.families import DesignFamily
 from synth.design.convex.iterative import (
     ConvexRun, ConvexSettings, Problem, StepModel, StepRecord, _admissible, _scale, _worst,
-    linearise, solve_step,
+    linearize, solve_step,
 )
 from synth.errors import InfeasibleError, ParameterError
 
@@ -131,7 +131,7 @@ def run_structured(grid, fr, family: DesignFamily, start: tuple[np.ndarray, np.n
     ok, why = _admissible(grid, prob, n, d)
     if not ok:
         raise InfeasibleError(f"the start is not admissible: {why}")
-    lin = linearise(prob, n, d)
+    lin = linearize(prob, n, d)
     run = ConvexRun(num=np.empty(0), den=np.empty(0), J=lin.J, J_start=lin.J)
     models = [StepModel("block", family, settings, prob.hurwitz_V, len(b)) for b in structure.blocks]
     active = [np.zeros(0, dtype=int) for _ in models]
@@ -160,7 +160,7 @@ def run_structured(grid, fr, family: DesignFamily, start: tuple[np.ndarray, np.n
         else:
             theta = accepted
             n, d = _scaled(structure, theta, prob.omega_s)
-            lin = linearise(prob, n, d)
+            lin = linearize(prob, n, d)
             radius = (min(2 * radius, settings.max_trust_radius) if alpha == 1.0
                       else max(radius * alpha, settings.min_trust_radius))
         run.steps.append(StepRecord(f"block{i}", lin.J, solve_s, rounds, int(active[i].size),

@@ -1,0 +1,180 @@
+"""The public API documents every parameter in a numpydoc ``Parameters`` section.
+
+The public API is what the packages re-export in ``__all__`` (docs/architecture.md,
+"Public API").  As in python-control's docstring test, each function's signature is
+inspected and its docstring's ``Parameters`` section parsed; a parameter missing from it
+fails the test.  Classes are checked against their constructor (``Parameters`` or, for
+dataclasses, ``Attributes``).  ``PENDING`` lists the public names not documented yet; a
+name there that becomes documented fails too, so the list only shrinks.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import re
+
+import pytest
+
+#: The packages whose ``__all__`` is the public API.
+PUBLIC = ("synth.networks", "synth.pr", "synth.poly", "synth.netlist", "synth.lti",
+          "synth.plant", "synth.design", "synth.design.convex", "synth.realize",
+          "synth.search", "synth.paper", "topologies")
+
+#: Public names whose parameters are not documented yet (package.name): the plant's (its
+#: files belong to the recalibration this round), SQP's (being refactored), and the
+#: result and settings dataclasses.
+PENDING = {
+    "synth.design.CriterionResult",
+    "synth.design.JfResult",
+    "synth.design.OptimizationResult",
+    "synth.design.StabilityResult",
+    "synth.design.StartOutcome",
+    "synth.design.closed_loop_eigenvalues",
+    "synth.design.closed_loop_matrices",
+    "synth.design.convex.ConvexResult",
+    "synth.design.convex.ConvexSettings",
+    "synth.design.convex.DamperScan",
+    "synth.design.convex.DesignFamily",
+    "synth.design.convex.OrderCurve",
+    "synth.design.convex.StepRecord",
+    "synth.design.convex.min_real_part_kyp",
+    "synth.design.convex.min_real_part_sos",
+    "synth.design.convex.network_family",
+    "synth.design.convex.pr_constraints_kyp",
+    "synth.design.convex.pr_constraints_sos",
+    "synth.design.convex.pr_family",
+    "synth.design.optimize_network",
+    "synth.netlist.electrical_value",
+    "synth.netlist.mechanical_value",
+    "synth.netlist.ngspice_admittance",
+    "synth.netlist.parse_spice_number",
+    "synth.networks.Biquadratic",
+    "synth.networks.Element",
+    "synth.networks.GraphNetwork",
+    "synth.networks.Kind",
+    "synth.networks.Network",
+    "synth.networks.Parallel",
+    "synth.networks.Series",
+    "synth.networks.SeriesParallelNetwork",
+    "synth.networks.canonical",
+    "synth.networks.parallel",
+    "synth.networks.sc2_from_natural",
+    "synth.networks.sc2_natural",
+    "synth.networks.sc3_from_natural",
+    "synth.networks.sc3_natural",
+    "synth.networks.sc4_from_natural",
+    "synth.networks.sc4_natural",
+    "synth.networks.series",
+    "synth.paper.PaperResult",
+    "synth.paper.PaperSettings",
+    "synth.paper.settings_for",
+    "synth.plant.LinearTyre",
+    "synth.plant.MagicFormulaMC",
+    "synth.plant.Mode",
+    "synth.plant.Motorcycle",
+    "synth.plant.MotorcycleParameters",
+    "synth.plant.PenaltyTyre",
+    "synth.plant.Plant",
+    "synth.plant.Trim",
+    "synth.plant.TrimSolver",
+    "synth.plant.TyreModel",
+    "synth.plant.build_grid",
+    "synth.plant.classify",
+    "synth.plant.jacobians",
+    "synth.plant.linearize",
+    "synth.plant.load_parameters",
+    "synth.plant.mirror",
+    "synth.plant.paper_grid",
+    "synth.pr.PRResult",
+    "synth.realize.Realisation",
+    "synth.realize.Realization",
+    "synth.search.ResultRecord",
+    "synth.search.ResultStore",
+    "synth.search.Scope",
+    "synth.search.SearchSpec",
+    "synth.search.SearchSummary",
+}
+
+
+def _public() -> dict[str, object]:
+    out = {}
+    for package in PUBLIC:
+        module = importlib.import_module(package)
+        for name in getattr(module, "__all__", ()):
+            obj = getattr(module, name)
+            if inspect.isfunction(obj) or inspect.isclass(obj):
+                out[f"{package}.{name}"] = obj
+    return out
+
+
+def documented_parameters(doc: str | None, sections=("Parameters",)) -> set[str]:
+    """Names listed in the numpydoc sections ``sections`` of ``doc``."""
+    if not doc:
+        return set()
+    lines = inspect.cleandoc(doc).splitlines()
+    names: set[str] = set()
+    i = 0
+    while i < len(lines) - 1:
+        if lines[i].strip() in sections and set(lines[i + 1].strip()) == {"-"}:
+            i += 2
+            while i < len(lines):
+                line = lines[i]
+                if i + 1 < len(lines) and line.strip() and set(lines[i + 1].strip()) == {"-"}:
+                    break                                   # the next section
+                m = re.match(r"^(\*{0,2}\w+(?:\s*,\s*\*{0,2}\w+)*)\s*(?::|$)", line)
+                if m and not line.startswith(" "):
+                    names |= {n.strip().lstrip("*") for n in m.group(1).split(",")}
+                i += 1
+        else:
+            i += 1
+    return names
+
+
+def _signature_parameters(obj) -> list[str]:
+    target = obj.__init__ if inspect.isclass(obj) else obj
+    try:
+        sig = inspect.signature(target)
+    except (TypeError, ValueError):
+        return []
+    return [p.name for p in sig.parameters.values() if p.name not in ("self", "cls")]
+
+
+def _missing(obj) -> list[str]:
+    sections = ("Parameters", "Attributes") if inspect.isclass(obj) else ("Parameters",)
+    documented = documented_parameters(obj.__doc__, sections)
+    return [p for p in _signature_parameters(obj) if p not in documented]
+
+
+def test_the_section_parser_reads_numpydoc():
+    doc = """Summary.
+
+    Parameters
+    ----------
+    x, y : float
+        Coordinates.
+    *args
+        More.
+    name : str, optional
+        A name: not a parameter line.
+
+    Returns
+    -------
+    z : float
+    """
+    assert documented_parameters(doc) == {"x", "y", "args", "name"}
+    assert documented_parameters("Summary only.") == set()
+
+
+def test_pending_is_known():
+    assert PENDING <= set(_public()), "PENDING names a non-public object"
+
+
+@pytest.mark.parametrize("qualname", sorted(_public()))
+def test_public_parameters_are_documented(qualname):
+    obj = _public()[qualname]
+    missing = _missing(obj)
+    if qualname in PENDING:
+        assert missing, f"{qualname} is documented now: remove it from PENDING"
+        pytest.skip(f"pending: {missing}")
+    assert not missing, f"{qualname}: undocumented parameters {missing}"
