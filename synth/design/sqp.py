@@ -40,7 +40,7 @@ import numpy as np
 
 from synth.design.closed_loop import closed_loop_hessenberg, hessenberg_eigenvalues
 from synth.design.criteria import (
-    CriterionResult, jf_from_response, normalise_criterion, stability,
+    CriterionResult, jf_from_response, normalize_criterion, stability,
 )
 from synth.design.epigraph import EpigraphProblem, evaluate_point
 from synth.design.multistart import StartOutcome, run_start, screen_starts
@@ -231,7 +231,7 @@ def optimize_network(network: Any, grid: "ModelGrid | DesignProblem",
     re-optimising them (e.g. the SC-2 … SC-4 rows of the study's tables).
     """
     t_begin = time.perf_counter()
-    criterion = normalise_criterion(criterion)
+    criterion = normalize_criterion(criterion)
     if criterion == "stability":
         raise ParameterError("optimise 'Jt' or 'Jf'; 'stability' is a constraint, not a criterion")
     design = as_problem(grid, fr, gamma, road, rule)
