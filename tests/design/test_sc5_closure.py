@@ -85,7 +85,9 @@ def test_a_start_is_kept_when_slsqp_ends_worse(grid, fr, monkeypatch):
         x = np.append(np.log([0.01]), 1.0)                # c = 0.01: wobble unstable
         success, message, nit = True, "forced", 1
 
-    monkeypatch.setattr(sqp, "solve_slsqp", lambda problem, v0, max_iter: Bad())
+    from synth.design import multistart
+
+    monkeypatch.setattr(multistart, "solve_slsqp", lambda problem, v0, max_iter: Bad())
     res = optimize_network("SC-1", grid, fr, "Jt", starts=[{"c": 7.0}], n_random=0)
     out = res.starts[0]
     assert out.stable and out.params["c"] == pytest.approx(7.0) and out.J == out.start_J
