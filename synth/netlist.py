@@ -16,14 +16,6 @@ Element ``k1`` becomes ``Lk1``, ``c`` becomes ``Rc``, ``b2`` becomes ``Cb2``, so
 survive the round trip.  Values are written with :func:`repr` (shortest text that reads
 back to the same double).
 
-Public surface::
-
-    to_spice(network, values, name="compensator") -> str
-    from_spice(text, subckt=None, ports=("t1", "t2")) -> (Network, {name: value})
-    to_json_netlist(network, values) -> dict
-    from_json_netlist(data) -> (Network, {name: value})
-    parse_spice_number("1.5m") -> 0.0015
-
 Parsing never evaluates its input: a strict tokeniser accepts numbers with the SPICE scale
 suffixes (f p n u m k meg g t mil, case-insensitive, optionally followed by the element's
 unit letter H, F or Ohm) and rejects anything else with the line number.

@@ -12,7 +12,7 @@ from synth.cli._paths import writable_file
 from synth.enumeration import GENERAL_LIMIT, check_enumerable, check_families, series_parallel_counts
 from synth.errors import ParameterError
 from synth.networks import parse_values, resolve_network
-from topologies import api as topologies
+from topologies import api as topologies    # not the package: see topologies/api.py
 from topologies.facts import describe, network_text
 from topologies.filters import Filters
 from topologies.general import count_general
@@ -94,8 +94,6 @@ def _filters(args: argparse.Namespace) -> dict:
 
 
 def enumerate_command(args: argparse.Namespace):
-    # topologies.api, not topologies: see the note in topologies/api.py
-
     filters = _filters(args)
     f = Filters.make(args.max_elements, **filters)
     if args.count:
