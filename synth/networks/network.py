@@ -44,7 +44,7 @@ from synth.errors import NetworkParseError, ParameterError
 from synth.networks import tree as T
 from synth.networks.elements import KINDS, Kind
 from synth.networks.parse import parse_tree
-from synth.poly import cancel_common_roots, normalise, strip_common_s, trim_leading
+from synth.poly import cancel_common_roots, normalize, strip_common_s, trim_leading
 
 Values = Union[Mapping[str, float], Sequence[float], np.ndarray]
 
@@ -128,7 +128,7 @@ class Network:
         num, den = strip_common_s(trim_leading(num), trim_leading(den))
         if reduce:
             num, den = cancel_common_roots(num, den)
-        return normalise(num, den)
+        return normalize(num, den)
 
     def _poly_admittance(self, values: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
         raise NotImplementedError
