@@ -96,33 +96,110 @@ def _positive(**kw: float) -> None:
 
 # -- SC-2 -------------------------------------------------------------------------
 def sc2_natural(k: float, c: float, b: float) -> dict[str, float]:
-    """SC-2 element values → ωn = √(k/b) (rad/s), ζ = √(bk)/(2c)."""
+    """SC-2 element values → ωn = √(k/b) (rad/s), ζ = √(bk)/(2c).
+
+    Parameters
+    ----------
+    k : float
+        Spring stiffness, N·m/rad.
+    c : float
+        Damping, N·m·s/rad.
+    b : float
+        Inertance, kg·m².
+
+    Returns
+    -------
+    dict of str to float
+        ``omega_n`` (rad/s) and ``zeta``.
+    """
     _positive(k=k, c=c, b=b)
     return {"omega_n": math.sqrt(k / b), "zeta": math.sqrt(b * k) / (2 * c)}
 
 
 def sc2_from_natural(omega_n: float, zeta: float, k: float) -> dict[str, float]:
-    """SC-2 from ωn, ζ and k: b = k/ωn², c = √(bk)/(2ζ) = k/(2ζωn)."""
+    """SC-2 from ωn, ζ and k: b = k/ωn², c = √(bk)/(2ζ) = k/(2ζωn).
+
+    Parameters
+    ----------
+    omega_n : float
+        Natural frequency ωn, rad/s.
+    zeta : float
+        Damping ratio ζ.
+    k : float
+        Spring stiffness, N·m/rad.
+
+    Returns
+    -------
+    dict of str to float
+        Element values k, c, b.
+    """
     _positive(omega_n=omega_n, zeta=zeta, k=k)
     return {"k": k, "c": k / (2 * zeta * omega_n), "b": k / omega_n**2}
 
 
 # -- SC-3 -------------------------------------------------------------------------
 def sc3_natural(b: float, k: float, c: float) -> dict[str, float]:
-    """SC-3 element values → ωn = √(k/b) (rad/s), ζ = c/(2√(kb))."""
+    """SC-3 element values → ωn = √(k/b) (rad/s), ζ = c/(2√(kb)).
+
+    Parameters
+    ----------
+    b : float
+        Inertance, kg·m².
+    k : float
+        Spring stiffness, N·m/rad.
+    c : float
+        Damping, N·m·s/rad.
+
+    Returns
+    -------
+    dict of str to float
+        ``omega_n`` (rad/s) and ``zeta``.
+    """
     _positive(b=b, k=k, c=c)
     return {"omega_n": math.sqrt(k / b), "zeta": c / (2 * math.sqrt(k * b))}
 
 
 def sc3_from_natural(omega_n: float, zeta: float, c: float) -> dict[str, float]:
-    """SC-3 back-substitution of the hand design: b = c/(2ζωn), k = cωn/(2ζ)."""
+    """SC-3 back-substitution of the hand design: b = c/(2ζωn), k = cωn/(2ζ).
+
+    Parameters
+    ----------
+    omega_n : float
+        Natural frequency ωn, rad/s.
+    zeta : float
+        Damping ratio ζ.
+    c : float
+        Damping, N·m·s/rad.
+
+    Returns
+    -------
+    dict of str to float
+        Element values b, k, c.
+    """
     _positive(omega_n=omega_n, zeta=zeta, c=c)
     return {"b": c / (2 * zeta * omega_n), "k": c * omega_n / (2 * zeta), "c": c}
 
 
 # -- SC-4 -------------------------------------------------------------------------
 def sc4_natural(c1: float, c2: float, k: float, b: float) -> dict[str, float]:
-    """SC-4 element values → ωn = √(k/b), ζ1 = c2/(2√(bk)), ζ2 = (c1+c2)/(2√(bk))."""
+    """SC-4 element values → ωn = √(k/b), ζ1 = c2/(2√(bk)), ζ2 = (c1+c2)/(2√(bk)).
+
+    Parameters
+    ----------
+    c1 : float
+        Series damper, N·m·s/rad.
+    c2 : float
+        Parallel damper, N·m·s/rad.
+    k : float
+        Spring stiffness, N·m/rad.
+    b : float
+        Inertance, kg·m².
+
+    Returns
+    -------
+    dict of str to float
+        ``omega_n`` (rad/s), ``zeta1`` and ``zeta2``.
+    """
     _positive(c1=c1, c2=c2, k=k, b=b)
     root = math.sqrt(b * k)
     return {"omega_n": math.sqrt(k / b), "zeta1": c2 / (2 * root),
@@ -134,6 +211,22 @@ def sc4_from_natural(zeta1: float, zeta2: float, omega_n: float, c1: float) -> d
 
     ζ2 − ζ1 = c1/(2√(bk)) and ωn = √(k/b) give b = c1/(2ωn(ζ2−ζ1)), k = bωn²,
     c2 = 2ζ1√(bk) = c1 ζ1/(ζ2 − ζ1).
+
+    Parameters
+    ----------
+    zeta1 : float
+        Numerator damping ratio ζ1 (< ζ2).
+    zeta2 : float
+        Denominator damping ratio ζ2.
+    omega_n : float
+        Natural frequency ωn, rad/s.
+    c1 : float
+        Series damper, N·m·s/rad.
+
+    Returns
+    -------
+    dict of str to float
+        Element values c1, c2, k, b.
     """
     _positive(zeta1=zeta1, zeta2=zeta2, omega_n=omega_n, c1=c1)
     if zeta2 <= zeta1:

@@ -724,12 +724,34 @@ def parse_values(text: str) -> dict[str, float]:
 
 
 def series(*parts: Union[str, Network]) -> SeriesParallelNetwork:
-    """Series connection of networks given as strings or trees."""
+    """Series connection of networks given as strings or trees.
+
+    Parameters
+    ----------
+    *parts : str or Network
+        The networks connected in series.
+
+    Returns
+    -------
+    SeriesParallelNetwork
+        Their series connection.
+    """
     return SeriesParallelNetwork(T.Series(tuple(_root(p) for p in parts)))
 
 
 def parallel(*parts: Union[str, Network]) -> SeriesParallelNetwork:
-    """Parallel connection of networks given as strings or trees."""
+    """Parallel connection of networks given as strings or trees.
+
+    Parameters
+    ----------
+    *parts : str or Network
+        The networks connected in parallel.
+
+    Returns
+    -------
+    SeriesParallelNetwork
+        Their parallel connection.
+    """
     return SeriesParallelNetwork(T.Parallel(tuple(_root(p) for p in parts)))
 
 

@@ -78,7 +78,18 @@ def flatten(node: Node) -> Node:
 
 
 def canonical(node: Node) -> Node:
-    """Flattened tree with children sorted by their canonical strings (commutativity)."""
+    """Flattened tree with children sorted by their canonical strings (commutativity).
+
+    Parameters
+    ----------
+    node : Node
+        A series-parallel tree.
+
+    Returns
+    -------
+    Node
+        The canonical tree (equal for networks equal up to reordering).
+    """
     node = flatten(node)
     if isinstance(node, Element):
         return node
