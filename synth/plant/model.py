@@ -10,6 +10,12 @@ State vector ``x`` (column order of :attr:`Motorcycle.state_names`):
   reference point in the heading frame), ``yaw_rate`` and the coordinate rates (rad/s,
   m/s), ``front_spin``, ``rear_spin`` (rad/s, wheel spin relative to its carrier, negative
   when rolling forward in SAE axes);
+* with camber relaxation (``tyre.camber_relaxation_ratio`` r > 0, option of plant v3),
+  the relaxed cambers ``gamma_front``, ``gamma_rear`` (rad) after the slip angles:
+  ``dγ'/dt = V_x/(r σ) (γ − γ')``, and the forces are evaluated at (Fz, κ, α', γ'): the
+  whole lateral force (side-slip and camber parts) and the aligning moment then lag, as in
+  the force relaxation of Sharp & Limebeer (2001) for r = 1 (exactly so for a tyre linear
+  in α and γ);
 * the relaxed slip angles ``alpha_front``, ``alpha_rear`` (rad, SAE sign of the tyre's
   ``alpha``) when the tyres relax: ``dα'/dt = V_x/σ (α − α')`` with ``α = atan(−v_sy/V_x)``
   the instantaneous slip angle and ``σ = tyre.relaxation_length(Fz, V_x, γ)``.  The tyre's
@@ -39,6 +45,7 @@ from functools import cached_property
 
 import numpy as np
 
+from synth.errors import ParameterError
 from synth.plant.kinematics import BODIES, COORDINATE_SPEED, COORDINATES, PER_BODY, SPEEDS, generated_module
 from synth.plant.params import MotorcycleParameters
 
@@ -93,7 +100,14 @@ class Motorcycle:
         self._coord_index = np.array([COORDINATES.index(c) for c in self.coordinates])
         self._speed_index = np.array([SPEEDS.index(s) for s in self.speeds])
         self.relaxed = bool(params.front.tyre.relaxed)
-        self.slip_states = ("alpha_front", "alpha_rear") if self.relaxed else ()
+        ratios = [float(getattr(w.tyre, "camber_relaxation_ratio", 0.0)) for w in (params.front, params.rear)]
+        #: Whether the camber the tyre forces see is relaxed too (a second state per tyre).
+        self.camber_relaxed = self.relaxed and any(r > 0.0 for r in ratios)
+        if self.camber_relaxed and not all(r > 0.0 for r in ratios):
+            raise ParameterError("camber relaxation: set camber_relaxation_ratio > 0 on both tyres or on none "
+                                 f"(front {ratios[0]:g}, rear {ratios[1]:g})")
+        self.slip_states = (("alpha_front", "alpha_rear") if self.relaxed else ()) + (
+            ("gamma_front", "gamma_rear") if self.camber_relaxed else ())
         self.state_names = self.coordinates + self.speeds + self.slip_states
         self.n_q, self.n_u = len(self.coordinates), len(self.speeds)
         self.n_x = len(self.state_names)
@@ -231,17 +245,22 @@ class Motorcycle:
         """Tyre forces and moments on both wheels, slip relaxation rates and tyre details."""
         P = self.params
         Q = 0.0
-        relax_rates, tyre_data = [], {}
+        relax_rates, camber_rates, tyre_data = [], [], {}
         spins = {"front": u[SPEEDS.index("front_spin")], "rear": u[SPEEDS.index("rear_spin")]}
         road = {"front": w[1], "rear": w[2]}
         for k, (label, wheel_body, wheel) in enumerate(
                 (("front", "front_wheel", P.front), ("rear", "rear_wheel", P.rear))):
             b = BODIES.index(wheel_body)
             relaxed_slip = slip_states[k] if self.relaxed else None
-            data = self._tyre(wheel, p[:, b], R[:, b], J[:, b], W[:, b], uT, road[label], relaxed_slip)
+            relaxed_camber = slip_states[2 + k] if self.camber_relaxed else None
+            data = self._tyre(wheel, p[:, b], R[:, b], J[:, b], W[:, b], uT, road[label], relaxed_slip,
+                              relaxed_camber)
             if self.relaxed:
                 sigma = wheel.tyre.relaxation_length(data["Fz"], data["V_x"], data["gamma"])
                 relax_rates.append(data["V_x"] / sigma * (data["alpha"] - relaxed_slip))
+                if self.camber_relaxed:
+                    camber_rates.append(data["V_x"] / (wheel.tyre.camber_relaxation_ratio * sigma)
+                                        * (data["gamma"] - relaxed_camber))
             F = (data["Fx"][:, None] * data["x_w"] + data["Fy"][:, None] * data["y_t"]
                  - data["Fz"][:, None] * _DOWN)
             rolling = -P.rolling_resistance * wheel.radius * data["Fz"] * np.sign(np.real(spins[label]))
@@ -249,13 +268,15 @@ class Motorcycle:
             Q = Q + (np.einsum("bin,bi->bn", J[:, b], F)
                      + np.einsum("bin,bi->bn", W[:, b], _cross(data["r"], F) + M))
             tyre_data[label] = data
-        return Q, relax_rates, tyre_data
+        return Q, relax_rates + camber_rates, tyre_data
 
-    def _tyre(self, wheel, centre, R, J, W, uT, road, relaxed_slip=None):
+    def _tyre(self, wheel, centre, R, J, W, uT, road, relaxed_slip=None, relaxed_camber=None):
         """Contact geometry of a toroidal tyre, slips and forces (batch first).
 
         With ``relaxed_slip`` (α', rad) the forces are the tyre's steady functions of
-        (Fz, κ, α', γ); without, of the instantaneous slip velocities (non-relaxed tyres).
+        (Fz, κ, α', γ) — or (Fz, κ, α', γ') with a relaxed camber ``relaxed_camber`` γ'
+        (rad); without, of the instantaneous slip velocities (non-relaxed tyres).  The
+        contact geometry always follows the true camber γ.
         """
         y_w = R[:, :, 1]                                     # spin axis in H
         yz = y_w[:, 2]
@@ -284,7 +305,10 @@ class Motorcycle:
             out["kappa"] = -v_sx / V_x
             out["alpha"] = np.arctan(-v_sy / V_x)
             out["alpha_relaxed"] = relaxed_slip
-            Fx, Fy, Mz = wheel.tyre.forces(Fz, out["kappa"], relaxed_slip, gamma)
+            force_camber = gamma if relaxed_camber is None else relaxed_camber
+            if relaxed_camber is not None:
+                out["gamma_relaxed"] = relaxed_camber
+            Fx, Fy, Mz = wheel.tyre.forces(Fz, out["kappa"], relaxed_slip, force_camber)
         out.update(Fx=Fx + 0.0 * Fz, Fy=Fy + 0.0 * Fz, Mz=Mz + 0.0 * Fz)
         return out
 

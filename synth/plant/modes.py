@@ -73,8 +73,8 @@ GROUPS: dict[str, tuple[str, ...]] = {
     "fork": ("fork", "fork_rate"),
     "swingarm": ("swingarm", "swingarm_rate"),
     "longitudinal": ("u_x", "front_spin", "rear_spin"),
-    "front tyre": ("alpha_front",),
-    "rear tyre": ("alpha_rear",),
+    "front tyre": ("alpha_front", "gamma_front"),
+    "rear tyre": ("alpha_rear", "gamma_rear"),
 }
 PREFIX_GROUPS = {"compensator": "compensator"}
 

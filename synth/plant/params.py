@@ -240,12 +240,15 @@ def _inertia(entry: dict[str, float], field_name: str) -> np.ndarray:
 
 
 def mfmc_tyres(source: str = "gsxr1000", relaxation: dict[str, Any] | None = None,
-               relaxation_scale: dict[str, float] | None = None) -> tuple[MagicFormulaMC, MagicFormulaMC]:
+               relaxation_scale: dict[str, float] | None = None,
+               camber_relaxation_ratio: dict[str, float] | None = None) -> tuple[MagicFormulaMC, MagicFormulaMC]:
     """Front and rear MF-MC tyres from a facts file (default the study's tyres).
 
     ``relaxation`` ({"front": [c1, c2, c3], "rear": …}, see
     :meth:`MagicFormulaMC.relaxation_length`) replaces the facts file's coefficients, and
     ``relaxation_scale`` ({"front": s, "rear": s}, dimensionless) multiplies them.
+    ``camber_relaxation_ratio`` ({"front": r, "rear": r}) sets the camber relaxation length
+    as r times σ (absent or 0: camber acts at once, as in plant v1/v2).
     """
     tyres = _read(source)["tyres_motorcycle_magic_formula"]
     relax = tyres["relaxation"] if relaxation is None else relaxation
@@ -254,8 +257,9 @@ def mfmc_tyres(source: str = "gsxr1000", relaxation: dict[str, Any] | None = Non
         t = tyres[key]
         scale = 1.0 if relaxation_scale is None else float(relaxation_scale[side])
         coefficients = [scale * float(c) for c in relax[side]]
+        ratio = 0.0 if camber_relaxation_ratio is None else float(camber_relaxation_ratio[side])
         out.append(MagicFormulaMC(t["coefficients"], t["nominal_load_Fz0_N"], coefficients,
-                                  crown_radius=t.get("crown_radius_m")))
+                                  crown_radius=t.get("crown_radius_m"), camber_relaxation_ratio=ratio))
     return tuple(out)
 
 
@@ -268,7 +272,8 @@ def layout_tyres(data: dict[str, Any]) -> tuple[MagicFormulaMC, MagicFormulaMC] 
         return None
     source = str(section.get("source", "gsxr1000")).removesuffix(".json")
     try:
-        return mfmc_tyres(source, section.get("relaxation"), section.get("relaxation_scale"))
+        return mfmc_tyres(source, section.get("relaxation"), section.get("relaxation_scale"),
+                          section.get("camber_relaxation_ratio"))
     except (KeyError, TypeError, ValueError) as exc:
         raise ParameterError(f"parameter 'tyres_motorcycle_magic_formula': {exc!r}") from None
 

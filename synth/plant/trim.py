@@ -28,7 +28,8 @@ from synth.plant.model import INPUT_NAMES, Motorcycle
 
 #: States that change sign under the left/right mirror.
 LATERAL_STATES = ("u_y", "yaw_rate", "roll", "roll_rate", "lean", "lean_rate", "twist",
-                  "twist_rate", "steer", "steer_rate", "alpha_front", "alpha_rear")
+                  "twist_rate", "steer", "steer_rate", "alpha_front", "alpha_rear", "gamma_front",
+                  "gamma_rear")
 #: Inputs that change sign under the mirror.
 LATERAL_INPUTS = ("steer_torque", "trim_steer_torque")
 
@@ -85,7 +86,8 @@ class TrimSolver:
             n = names[i]
             scales.append({"z": 0.01, "fork": 0.01, "u_y": 0.1, "yaw_rate": 0.1,
                            "front_spin": 10.0, "rear_spin": 10.0,
-                           "alpha_front": 0.01, "alpha_rear": 0.01}.get(n, 0.01))
+                           "alpha_front": 0.01, "alpha_rear": 0.01, "gamma_front": 0.01,
+                           "gamma_rear": 0.01}.get(n, 0.01))
         self._scale = np.array(scales + [1.0, 10.0])
         self._radius = (p.front.radius, p.rear.radius)
 

@@ -19,6 +19,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from synth.errors import ParameterError
+
 _SMOOTH = 1e-12  # |x| ≈ sqrt(x² + _SMOOTH): analytic and exact to 1e-6 rad
 
 
@@ -47,6 +49,10 @@ class TyreModel:
 
     #: Whether the slip angle is relaxed (a first-order state per tyre).
     relaxed: bool = True
+    #: Camber relaxation length as a multiple r of σ (0: camber acts at once, the plant-v2
+    #: form).  With r > 0 the plant also lags the camber the forces see:
+    #: ``r σ/V_x dγ'/dt + γ' = γ`` (see :mod:`synth.plant.model`).
+    camber_relaxation_ratio: float = 0.0
 
     def forces(self, Fz, kappa, alpha, gamma):
         raise NotImplementedError
@@ -80,6 +86,7 @@ class LinearTyre(TyreModel):
     longitudinal: float = 25.0
     trail: float = 0.03
     relaxation: float = 0.2
+    camber_relaxation_ratio: float = 0.0
 
     def forces(self, Fz, kappa, alpha, gamma):
         fy_slip = Fz * self.cornering * alpha
@@ -89,8 +96,11 @@ class LinearTyre(TyreModel):
         return self.relaxation + 0.0 * Fz
 
     def describe(self):
-        return {"model": "LinearTyre", "cornering": self.cornering, "camber": self.camber,
-                "longitudinal": self.longitudinal, "trail": self.trail, "relaxation": self.relaxation}
+        out = {"model": "LinearTyre", "cornering": self.cornering, "camber": self.camber,
+               "longitudinal": self.longitudinal, "trail": self.trail, "relaxation": self.relaxation}
+        if self.camber_relaxation_ratio:
+            out["camber_relaxation_ratio"] = self.camber_relaxation_ratio
+        return out
 
 
 @dataclass
@@ -178,10 +188,15 @@ class MagicFormulaMC(TyreModel):
     relaxed: bool = True
     crown_radius: float | None = None
     keep_rby3: bool = False
+    camber_relaxation_ratio: float = 0.0
     _c: dict[str, float] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         self._c = {k.lower(): float(v) for k, v in self.coefficients.items()}
+        r = self.camber_relaxation_ratio
+        if not (np.isfinite(r) and 0.0 <= r <= 5.0):
+            raise ParameterError(f"parameter 'camber_relaxation_ratio': {r!r} is not in [0, 5] "
+                                 "(camber relaxation length / side-slip relaxation length)")
 
     def _k(self, name: str) -> float:
         return self._c.get(name, 0.0)
@@ -282,9 +297,12 @@ class MagicFormulaMC(TyreModel):
         return self._k("pdy1")
 
     def describe(self):
-        return {"model": "MagicFormulaMC", "form": "SEL2004 (MBSim MagicFormulaSharp reading)",
+        out = {"model": "MagicFormulaMC", "form": "SEL2004 (MBSim MagicFormulaSharp reading)",
                 "coefficients": self._c, "nominal_load": self.nominal_load,
                 "relaxation": list(self.relaxation_coefficients),
                 "relaxation_law": "sigma = Kya(Fz, gamma) (c1 + c2 V + c3 V^2), V forward speed m/s",
                 "R0": self.unloaded_radius, "crown_radius": self.crown_radius,
                 "keep_rby3": self.keep_rby3}
+        if self.camber_relaxation_ratio:      # only when set: v1/v2 keys (cache, artefacts) unchanged
+            out["camber_relaxation_ratio"] = self.camber_relaxation_ratio
+        return out
