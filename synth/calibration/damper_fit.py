@@ -2,7 +2,8 @@
 
 The leading residuals of the calibration since plant v2 (spec decision 1: the damper's
 band and its edges first, then its optima).  Each evaluation trims and linearises the
-parameter set at :data:`ROLLS` × :data:`SPEEDS` (55 trims, ~2–3 s on one core), and
+parameter set at :data:`ROLLS` × :data:`SPEEDS` (55 trims, ~2–3 s on one core; the
+A-and-C objective :func:`damper_residuals_ac` adds the 8 trims of :data:`EXTRA_AC`), and
 finds, per trim, the damper values where it loses rule (a) (σ = 1e-3) by a scan of
 :data:`SCAN` (log-spaced, interpolated): the lower critical damper (wobble-like, the
 trim needs at least this much) and the upper one (weave-like).  Then:
@@ -17,6 +18,11 @@ trim needs at least this much) and the upper one (weave-like).  Then:
 * the J_t optimum inside the band: c = 7.2526 (5 %), log J_t/112.99 (0.2).
 
 The full-grid values are measured afterwards by :mod:`synth.calibration.damper`.
+
+Objectives: :func:`damper_residuals` (weights :data:`WEIGHTS`, plant v2's, the default
+of ``synth plant calibrate``) and :func:`damper_residuals_ac` (issue 18's A-and-C trial
+of plant v3: weights :data:`WEIGHTS_AC` and the extra trims :data:`EXTRA_AC`; see
+``docs/calibration.md``, "Plant v3 trial").
 """
 
 from __future__ import annotations
@@ -33,11 +39,21 @@ from synth.errors import SynthError, TrimError
 
 ROLLS = (0.0, 15.0, 30.0, 39.0, 45.0)
 SPEEDS = (7.0, 9.0, 11.0, 13.0, 15.0, 21.0, 31.0, 41.0, 55.0, 71.0, 75.0)
+#: Extra trims of the A-and-C objective, (rolls, speeds) products between the points of :data:`ROLLS` ×
+#: :data:`SPEEDS` where a mode competing for the band's upper edge peaks on the full grid:
+#: the low-speed upper-body/weave mode near 18-21 deg at 7-9 m/s (the trial's first fit:
+#: (18 deg, 7 m/s) at c = 8.89) and straight-running weave at 61-67 m/s (its second:
+#: (0 deg, 63 m/s) at c = 8.79, below the 75 m/s weave's).
+EXTRA_AC = (((18.0, 21.0), (7.0, 9.0)), ((0.0,), (61.0, 63.0, 65.0, 67.0)))
 SCAN = np.geomspace(0.3, 40.0, 181)
 RESIDUALS = 10
 #: Weights of the residuals (plant v2's second fit): the lower edge on the study's trims
 #: (×2.5) and its frequency (×2) lead, A (not reachable near the fit, see the report) ×0.3.
 WEIGHTS = np.array([1.0, 1.0, 2.5, 1.0, 2.0, 1.0, 0.3, 0.3, 1.0, 1.0])
+#: Weights of the A-and-C objective: the upper edge on the study's trims ×2.5, C's
+#: frequency ×3, A's frequency ×1.5 and its damper ×1 (A exists near the fit: low twist
+#: damping, a heavier steer body; docs/calibration.md).
+WEIGHTS_AC = np.array([1.0, 1.0, 2.5, 2.5, 2.0, 3.0, 1.5, 1.0, 1.0, 1.0])
 
 
 def _near_low(k):
@@ -82,9 +98,13 @@ def critical_dampers(loop: DamperLoop) -> dict[tuple[float, float], tuple[float,
     return out
 
 
-def analyse(layout: dict[str, Any]) -> dict[str, Any]:
+def analyse(layout: dict[str, Any], extra: tuple = ()) -> dict[str, Any]:
+    """Band, edges, A, C and J_t optimum on the subset (plus the ``extra`` (rolls,
+    speeds) products) for a layout."""
     ev = PlantEvaluator(ps.parameters_of(layout))
     turning = ev.turning(ROLLS, SPEEDS)
+    for rolls, speeds in extra:
+        turning.update(ev.turning(rolls, speeds))
     keys = sorted(k for k, v in turning.items() if not isinstance(v, TrimError))
     loop = DamperLoop([turning[k].model for k in keys], keys)
     d = critical_dampers(loop)
@@ -125,10 +145,18 @@ def residuals(res: dict[str, Any]) -> np.ndarray:
     return np.array(r, dtype=float)
 
 
-def damper_residuals(layout: dict[str, Any]) -> np.ndarray:
-    """:func:`residuals` of :func:`analyse` times :data:`WEIGHTS` (an impossible trim
-    costs 10 per residual)."""
+def damper_residuals(layout: dict[str, Any], weights: np.ndarray | None = None,
+                     extra: tuple = ()) -> np.ndarray:
+    """:func:`residuals` of :func:`analyse` times ``weights`` (default :data:`WEIGHTS`;
+    an impossible trim costs 10 per residual)."""
+    w = WEIGHTS if weights is None else np.asarray(weights, dtype=float)
     try:
-        return residuals(analyse(layout)) * WEIGHTS
+        return residuals(analyse(layout, extra)) * w
     except (SynthError, ValueError):
         return np.full(RESIDUALS, 10.0)
+
+
+def damper_residuals_ac(layout: dict[str, Any]) -> np.ndarray:
+    """The A-and-C objective (plant v3 trial): :data:`WEIGHTS_AC` on the subset plus
+    :data:`EXTRA_AC` (a module-level function, so worker processes can pickle it)."""
+    return damper_residuals(layout, WEIGHTS_AC, EXTRA_AC)
