@@ -20,8 +20,9 @@ pitch        pitch, pitch_rate                         pitch
 fork         fork, fork_rate                           front hop
 swingarm     swingarm, swingarm_rate                   rear hop
 longitudinal u_x, front_spin, rear_spin                —
-front tyre   alpha_front (relaxed slip angle)          —
-rear tyre    alpha_rear                                —
+front tyre   alpha_front (relaxed slip angle),         —
+             gamma_front (relaxed camber, if any)
+rear tyre    alpha_rear, gamma_rear                    —
 compensator  compensator_* (closed-loop states)        —
 ============ ========================================= =========================
 
