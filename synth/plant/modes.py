@@ -20,8 +20,9 @@ pitch        pitch, pitch_rate                         pitch
 fork         fork, fork_rate                           front hop
 swingarm     swingarm, swingarm_rate                   rear hop
 longitudinal u_x, front_spin, rear_spin                —
-front tyre   alpha_front (relaxed slip angle)          —
-rear tyre    alpha_rear                                —
+front tyre   alpha_front (relaxed slip angle),         —
+             gamma_front (relaxed camber, if any)
+rear tyre    alpha_rear, gamma_rear                    —
 compensator  compensator_* (closed-loop states)        —
 ============ ========================================= =========================
 
@@ -73,8 +74,8 @@ GROUPS: dict[str, tuple[str, ...]] = {
     "fork": ("fork", "fork_rate"),
     "swingarm": ("swingarm", "swingarm_rate"),
     "longitudinal": ("u_x", "front_spin", "rear_spin"),
-    "front tyre": ("alpha_front",),
-    "rear tyre": ("alpha_rear",),
+    "front tyre": ("alpha_front", "gamma_front"),
+    "rear tyre": ("alpha_rear", "gamma_rear"),
 }
 PREFIX_GROUPS = {"compensator": "compensator"}
 
