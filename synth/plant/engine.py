@@ -36,7 +36,19 @@ MODEL_VERSION = f"plant-2/{KINEMATICS_VERSION}"   # plant-2: relaxed slip angles
 
 
 class Plant:
-    """Trims, linear models and modes of one parameter set."""
+    """Trims, linear models and modes of one parameter set.
+
+    Parameters
+    ----------
+    params : MotorcycleParameters or str
+        The machine, or a parameter-set name for :func:`load_parameters`.
+    **load_options
+        Options of :func:`load_parameters` (with a name).
+
+    Examples
+    --------
+    >>> Plant("gsxr1000").linear_model(30.0, 15.0)      # doctest: +SKIP
+    """
 
     def __init__(self, params: MotorcycleParameters | str = "sl2001", **load_options):
         if isinstance(params, str):
@@ -123,6 +135,26 @@ def build_grid(params: MotorcycleParameters | str, rolls_deg: Sequence[float] = 
     trim summaries.  ``workers`` processes split the speeds (default: CPU count, at most 4).
     Reads and writes the disk cache unless ``cache=False``; ``refresh=True`` rebuilds and
     overwrites the cached entry.
+
+    Parameters
+    ----------
+    params : MotorcycleParameters or str
+        The machine, or a parameter-set name.
+    rolls_deg : sequence of float
+        Roll angles (deg).
+    speeds : sequence of float
+        Speeds (m/s).
+    cache : bool
+        Read and write the on-disk cache.
+    workers : int, optional
+        Processes (default: CPU count, at most 4).
+    refresh : bool
+        Rebuild and overwrite the cached entry.
+
+    Returns
+    -------
+    (ModelGrid, list of dict)
+        The grid and the trim summaries.
     """
     if isinstance(params, str):
         params = load_parameters(params)
@@ -160,5 +192,19 @@ def build_grid(params: MotorcycleParameters | str, rolls_deg: Sequence[float] = 
 
 def paper_grid(params: MotorcycleParameters | str = "sl2001", cache: bool = True,
                workers: int | None = None) -> ModelGrid:
-    """The study's model set Ω (16 rolls × 35 speeds = 560 models), speed-major."""
+    """The study's model set Ω (16 rolls × 35 speeds = 560 models), speed-major.
+
+    Parameters
+    ----------
+    params : MotorcycleParameters or str
+        The machine, or a parameter-set name.
+    cache : bool
+        Read and write the on-disk cache.
+    workers : int, optional
+        Processes for a cold build.
+
+    Returns
+    -------
+    ModelGrid
+    """
     return build_grid(params, PAPER_ROLLS_DEG, PAPER_SPEEDS, cache=cache, workers=workers)[0]

@@ -21,7 +21,22 @@ _H = 1e-30
 
 
 def jacobians(model: Motorcycle, x: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(∂f/∂x, ∂f/∂w) at (x, w) by the complex step: shapes (n_x, n_x), (n_x, 5)."""
+    """(∂f/∂x, ∂f/∂w) at (x, w) by the complex step: shapes (n_x, n_x), (n_x, 5).
+
+    Parameters
+    ----------
+    model : Motorcycle
+        The machine's model.
+    x : ndarray
+        State (n_x,).
+    w : ndarray
+        Inputs (5,).
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        ∂f/∂x (1/s) and ∂f/∂w.
+    """
     n, m = model.n_x, len(INPUT_NAMES)
     X = np.repeat(np.asarray(x, float)[:, None], n + m, axis=1).astype(complex)
     Wm = np.repeat(np.asarray(w, float)[:, None], n + m, axis=1).astype(complex)
@@ -44,6 +59,17 @@ def linearize(model: Motorcycle, trim: Trim) -> LinearModel:
     Inputs: steering torque (N·m, positive steer), road displacement under the front and
     rear wheel (m, up); outputs: steer (rad), roll (rad), yaw rate (rad/s) and twist (rad)
     when the twist freedom exists.
+
+    Parameters
+    ----------
+    model : Motorcycle
+        The machine's model.
+    trim : Trim
+        The operating point.
+
+    Returns
+    -------
+    LinearModel
     """
     A, Bw = jacobians(model, trim.x, trim.w)
     B = Bw[:, : len(INPUTS)]

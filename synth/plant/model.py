@@ -87,7 +87,13 @@ class Evaluation:
 
 
 class Motorcycle:
-    """The nonlinear model of one parameter set."""
+    """The nonlinear model of one parameter set.
+
+    Parameters
+    ----------
+    params : MotorcycleParameters
+        The machine.
+    """
 
     def __init__(self, params: MotorcycleParameters):
         self.params = params

@@ -110,7 +110,17 @@ _LEFTOVER = {"steer": "steer", "twist": "twist (other)", "frame": "lateral", "le
 @dataclass(frozen=True)
 class Mode:
     """One eigenvalue: λ (1/s), damped frequency |Im λ| (rad/s), damping ratio, name,
-    and the participation share of each state group (sums to 1)."""
+    and the participation share of each state group (sums to 1).
+
+    Parameters
+    ----------
+    eigenvalue : complex
+        λ (1/s).
+    name : str
+        The mode's name from its shape (weave, wobble, capsize, …).
+    shares : dict of str to float
+        State group → participation share.
+    """
 
     eigenvalue: complex
     name: str
@@ -249,6 +259,19 @@ def classify(A: np.ndarray, state_names: tuple[str, ...], mass_matrix: np.ndarra
     kinetic-energy namer's inputs) are accepted so existing callers keep working; the
     participation shares are unit-free and need none of them.  Sorted by decreasing
     damped frequency, then real part.
+
+    Parameters
+    ----------
+    A : ndarray
+        State matrix (n, n) (1/s).
+    state_names : tuple of str
+        Names of the states (rows of ``A``).
+    mass_matrix, speed_names, length : optional
+        Accepted for compatibility; not used.
+
+    Returns
+    -------
+    list of Mode
     """
     del mass_matrix, speed_names, length          # not needed by participation shares
     state_names = tuple(state_names)

@@ -57,7 +57,50 @@ class Wheel:
 
 @dataclass(frozen=True)
 class MotorcycleParameters:
-    """A complete parameter set of the model layout (SI units, SAE axes)."""
+    """A complete parameter set of the model layout (SI units, SAE axes).
+
+    Parameters
+    ----------
+    name : str
+        The set's name (it enters the version key).
+    masses : dict of str to float
+        Body → mass (kg), for the bodies of :data:`BODIES`.
+    inertias : dict of str to ndarray
+        Body → 3×3 inertia tensor about its centre of mass, body axes (kg·m²).
+    points : dict of str to (float, float)
+        Layout points "p1" … "p14" → (x, z) in the side view (m).
+    steer_axis_angle : float
+        Steering axis from the vertical (rad).
+    front, rear : Wheel
+        The wheels with their tyres.
+    front_spring, front_damper, front_preload : float
+        Fork spring (N/m), damper (N·s/m) and preload (N, spring force at zero travel).
+    rear_spring, rear_damper, rear_preload : float
+        The same for the rear unit between p12 and p13.
+    lean_stiffness, lean_damping : float
+        Rider upper-body lean restraint (N·m/rad, N·m·s/rad).
+    twist_stiffness, twist_damping : float
+        Frame twist freedom (N·m/rad, N·m·s/rad).
+    steering_stiffness, steering_damper : float
+        Steering restraint (N·m/rad) and the nominal steering damper (N·m·s/rad).
+    include_steering_damper : bool
+        Whether the plant itself carries ``steering_damper`` (the design problem puts
+        the compensator in the loop instead).
+    drag_area, lift_area : float
+        C_D·A and C_L·A (m²).
+    air_density : float
+        kg/m³.
+    rolling_resistance : float
+        Rolling-resistance coefficient (dimensionless).
+    gravity : float
+        m/s².
+    locked : tuple of str
+        Freedoms removed (names of :data:`OPTIONAL_FREEDOMS`).
+    source : str
+        Where the values come from.
+    extra : dict
+        Anything else a layout carries (kept, not used by the equations).
+    """
 
     name: str
     masses: dict[str, float]                      # body → kg (BODIES)
@@ -212,6 +255,12 @@ def validate(p: MotorcycleParameters) -> None:
 
 
 # --------------------------------------------------------------------------- loading
+
+#: Names users meet for the shipped machines → their packaged parameter files.
+#: ("gsxr1000" is the calibrated machine; ``gsxr1000.json`` holds the published facts the
+#: calibration starts from, not a parameter set.)
+SHIPPED_ALIASES = {"gsxr1000": "gsxr1000_params"}
+
 
 def data_path(name: str) -> Path:
     """Path of a packaged data file ``synth/data/<name>.json`` (or a path as given)."""
@@ -409,14 +458,28 @@ def load_parameters(name: str, tyre: str = "mfmc", **overrides: Any) -> Motorcyc
     ``name``: ``"sl2001"`` (or any file of its layout, by name in ``synth/data`` or path),
     ``"whipple"``/``"whipple_benchmark"``.  ``tyre``: ``"mfmc"`` (the study's MF-MC tyres)
     or ``"linear"`` (:class:`LinearTyre`, for tests).
+
+    Parameters
+    ----------
+    name : str
+        A parameter-set name (``"gsxr1000"``, ``"sl2001"``, ``"whipple"`` …) or a path
+        to a file of one of their layouts.
+    tyre : {"mfmc", "linear"}
+        The tyre model.
+    **overrides
+        Fields of :class:`MotorcycleParameters` to replace.
+
+    Returns
+    -------
+    MotorcycleParameters
     """
     if name in ("whipple", "whipple_benchmark"):
         return whipple_parameters(**overrides)
-    data = _read(name)
+    data = _read(SHIPPED_ALIASES.get(name, name))
     if "masses_kg" not in data:
         raise ParameterError(
             f"parameter set '{name}' is not a complete parameter set of the sl2001 layout "
-            "(no 'masses_kg'); gsxr1000.json holds facts only (built in a later issue)")
+            "(it has no 'masses_kg'); the shipped calibrated machine is 'gsxr1000'")
     tyres = (LinearTyre(), LinearTyre()) if tyre == "linear" else None
     if tyre not in ("mfmc", "linear"):
         raise ParameterError(f"parameter 'tyre': unknown tyre model '{tyre}' (mfmc, linear)")

@@ -36,7 +36,27 @@ LATERAL_INPUTS = ("steer_torque", "trim_steer_torque")
 
 @dataclass
 class Trim:
-    """One steady turn: state ``x`` and inputs ``w`` (see :data:`INPUT_NAMES`)."""
+    """One steady turn: state ``x`` and inputs ``w`` (see :data:`INPUT_NAMES`).
+
+    Parameters
+    ----------
+    roll_deg : float
+        Roll angle (deg).
+    speed : float
+        Forward speed (m/s).
+    x : ndarray
+        The state at the trim (SI units, see ``state_names``).
+    w : ndarray
+        The inputs at the trim (steering torque N·m, …).
+    state_names : tuple of str
+        Names of the entries of ``x``.
+    residual : float
+        Largest residual of the trim equations at ``x`` (SI units).
+    iterations : int
+        Newton iterations taken.
+    details : dict
+        Solver details (continuation path, scales).
+    """
 
     roll_deg: float
     speed: float
@@ -67,7 +87,20 @@ class Trim:
 
 
 class TrimSolver:
-    """Trim solver of one :class:`Motorcycle`."""
+    """Trim solver of one :class:`Motorcycle`.
+
+    Parameters
+    ----------
+    model : Motorcycle
+        The machine's model.
+    tol : float
+        Step tolerance of the Newton iteration (scaled units).
+    residual_tol : float
+        Residual a trim must reach (scaled units); a trim that does not converge raises
+        a clear error.
+    max_iter : int
+        Newton iterations per continuation step.
+    """
 
     def __init__(self, model: Motorcycle, tol: float = 1e-10, residual_tol: float = 1e-9,
                  max_iter: int = 15):
@@ -287,7 +320,19 @@ class TrimSolver:
 
 
 def mirror(model: Motorcycle, trim: Trim) -> Trim:
-    """The left/right mirror image of a trim (lateral states and torques change sign)."""
+    """The left/right mirror image of a trim (lateral states and torques change sign).
+
+    Parameters
+    ----------
+    model : Motorcycle
+        The machine's model (for the state names).
+    trim : Trim
+        The trim to mirror.
+
+    Returns
+    -------
+    Trim
+    """
     flip = np.array([-1.0 if n in LATERAL_STATES else 1.0 for n in model.state_names])
     wflip = np.array([-1.0 if n in LATERAL_INPUTS else 1.0 for n in INPUT_NAMES])
     details = {}

@@ -79,6 +79,22 @@ class LinearTyre(TyreModel):
     Coefficients are normalised by the load (1/rad); ``relaxation`` σ in m (constant).  As
     for every relaxed tyre the plant evaluates it at the relaxed slip angle, so the slip
     force and ``Mz`` lag while the camber force acts at once.
+
+    Parameters
+    ----------
+    cornering : float
+        C_α, cornering stiffness per unit load (1/rad).
+    camber : float
+        C_γ, camber stiffness per unit load (1/rad).
+    longitudinal : float
+        C_κ, longitudinal slip stiffness per unit load (dimensionless).
+    trail : float
+        Pneumatic trail (m).
+    relaxation : float
+        Relaxation length σ (m).
+    camber_relaxation_ratio : float
+        r of the camber lag ``r σ/V dγ'/dt + γ' = γ`` (0: camber acts at once, every
+        shipped plant).
     """
 
     cornering: float = 15.0
@@ -110,6 +126,13 @@ class PenaltyTyre(TyreModel):
     As the contact damping ``c`` (N·s/m) tends to infinity the contact slip velocity tends
     to zero: the knife-edge, no-slip rolling constraint of the Whipple bicycle (valid down
     to zero speed, unlike a slip-angle tyre).
+
+    Parameters
+    ----------
+    damping : float
+        Contact damping c (N·s/m).
+    relaxed : bool
+        Carry a relaxed slip state (normally not: the constraint has no lag).
     """
 
     damping: float = 1e7
@@ -179,6 +202,27 @@ class MagicFormulaMC(TyreModel):
 
     No ``s·Fx`` term and no vertical shifts (no coefficients for them).  The overturning
     moment comes from the contact point moving round the toroidal crown (plant geometry).
+
+    Parameters
+    ----------
+    coefficients : dict of str to float
+        The MF-MC coefficients by name (pcx1 … qdz11), dimensionless or as the
+        formulas above require.
+    nominal_load : float
+        Fz0 (N).
+    relaxation_coefficients : sequence of float
+        (c1, c2, c3) of σ = Kyα (c1 + c2 V + c3 V²) (σ in m, V in m/s).
+    unloaded_radius : float
+        The wheel radius (m), for information.
+    relaxed : bool
+        Lag the slip angle (a first-order state per tyre).
+    crown_radius : float, optional
+        R0, the moment length scale (m); set by the plant from the wheel.
+    keep_rby3 : bool
+        Keep the fitted asymmetry rBy3 (breaks the left/right symmetry).
+    camber_relaxation_ratio : float
+        r of the camber lag ``r σ/V dγ'/dt + γ' = γ`` (0: camber acts at once, every
+        shipped plant).
     """
 
     coefficients: dict[str, float]

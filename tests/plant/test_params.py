@@ -119,11 +119,19 @@ def test_inconsistent_wheel_geometry_is_rejected():
         p.replace(points=points)
 
 
-def test_unknown_parameter_set_and_incomplete_facts_file():
+def test_unknown_parameter_set_and_incomplete_facts_file(tmp_path):
     with pytest.raises(ParameterError, match="not found"):
         load_parameters("no_such_machine")
-    with pytest.raises(ParameterError, match="not a complete parameter set"):
-        load_parameters("gsxr1000")
+    facts = tmp_path / "facts.json"
+    facts.write_text('{"name": "facts only"}')
+    with pytest.raises(ParameterError, match="not a complete parameter set.*'gsxr1000'"):
+        load_parameters(str(facts))
+
+
+def test_gsxr1000_is_the_shipped_calibrated_machine():
+    """Users meet one name for the shipped machine: 'gsxr1000' is the calibrated set
+    (gsxr1000_params.json), not the facts file of the same stem."""
+    assert load_parameters("gsxr1000").version == load_parameters("gsxr1000_params").version
 
 
 def test_whipple_layout_matches_benchmark_geometry():
