@@ -1,41 +1,9 @@
 """The nonlinear motorcycle model: Kane's equations assembled numerically.
 
-State vector ``x`` (column order of :attr:`Motorcycle.state_names`):
-
-* the free non-ignorable coordinates among ``z`` (m, main-frame reference point height,
-  positive down), ``roll``, ``pitch`` (rad), ``lean`` (rider upper body, rad), ``twist``
-  (rad), ``steer`` (rad, positive to the right), ``fork`` (m, fork extension along the
-  steering axis), ``swingarm`` (rad, positive = rear wheel down);
-* the free generalised speeds among ``u_x, u_y, u_z`` (m/s, velocity of the main-frame
-  reference point in the heading frame), ``yaw_rate`` and the coordinate rates (rad/s,
-  m/s), ``front_spin``, ``rear_spin`` (rad/s, wheel spin relative to its carrier, negative
-  when rolling forward in SAE axes);
-* with camber relaxation (``tyre.camber_relaxation_ratio`` r > 0, option of plant v3),
-  the relaxed cambers ``gamma_front``, ``gamma_rear`` (rad) after the slip angles:
-  ``dγ'/dt = V_x/(r σ) (γ − γ')``, and the forces are evaluated at (Fz, κ, α', γ'): the
-  whole lateral force (side-slip and camber parts) and the aligning moment then lag, as in
-  the force relaxation of Sharp & Limebeer (2001) for r = 1 (exactly so for a tyre linear
-  in α and γ);
-* the relaxed slip angles ``alpha_front``, ``alpha_rear`` (rad, SAE sign of the tyre's
-  ``alpha``) when the tyres relax: ``dα'/dt = V_x/σ (α − α')`` with ``α = atan(−v_sy/V_x)``
-  the instantaneous slip angle and ``σ = tyre.relaxation_length(Fz, V_x, γ)``.  The tyre's
-  steady forces and moment are evaluated at (Fz, κ, α', γ): the lateral force and the
-  aligning moment follow the lagged slip while camber (and κ) act at once — the transient
-  of the published MF-MC (Sharp, Evangelou & Limebeer 2004, as implemented in MBSim's
-  ``MagicFormulaSharp``).  The slip states store no energy (the energy is that of the
-  bodies); the tyre forces enter the power balance as applied forces.
-
-Removed (ignorable): the ground position x, y, the yaw angle and the two wheel spin
-angles — nothing in the equations depends on them.  Locked freedoms (e.g. the Whipple
-bicycle's suspension) are removed with their speeds.
-
-Inputs ``w`` (per batch column): steering torque T (N·m, positive steer sense, between the
-steering assembly and the frame), road displacement under the front and the rear wheel
-(m, positive up), constant trim torques: rider steering torque (N·m) and rear drive torque
-(N·m, positive propelling).
-
-Every operation is complex-analytic so :func:`Motorcycle.rhs` can be differentiated by the
-complex step; all functions take a batch as the last axis.
+The states, inputs and the tyre relaxation are described in docs/design_notes.md
+("The motorcycle model's states and inputs").  Every operation is complex-analytic, so
+:func:`Motorcycle.rhs` can be differentiated by the complex step; all functions take a
+batch as the last axis.
 """
 
 from __future__ import annotations

@@ -1,59 +1,8 @@
 """Eigenvalues of a linear model and their names, from mode shapes.
 
-**Participation.**  For eigenvalue λ_i with right eigenvector v_i and left eigenvector
-w_i (rows of V⁻¹), the participation of state k is ``p_ki = |v_ki w_ik|``, normalised to
-sum 1 over the states.  It measures how much λ_i moves when the k-th diagonal entry of A
-does, and it is unchanged when a state is rescaled (v_k → s v_k, w_k → w_k/s), so
-angles (rad), displacements (m), speeds and tyre slip angles are compared without
-choosing unit weights.  Participations are summed over each physical coordinate and its
-rate (the mode's *shares*, reported in :attr:`Mode.shares`):
-
-============ ========================================= =========================
-group        states                                    name given (at most once)
-============ ========================================= =========================
-steer        steer, steer_rate                         wobble
-twist        twist, twist_rate                         twist
-frame        roll, roll_rate, u_y, yaw_rate            weave; capsize (aperiodic)
-lean         lean, lean_rate (rider upper body)        rider lean
-bounce       z, u_z                                    bounce
-pitch        pitch, pitch_rate                         pitch
-fork         fork, fork_rate                           front hop
-swingarm     swingarm, swingarm_rate                   rear hop
-longitudinal u_x, front_spin, rear_spin                —
-front tyre   alpha_front (relaxed slip angle),         —
-             gamma_front (relaxed camber, if any)
-rear tyre    alpha_rear, gamma_rear                    —
-compensator  compensator_* (closed-loop states)        —
-============ ========================================= =========================
-
-**Assignment.**  The oscillatory names are given one-to-one by Hungarian assignment
-(:func:`scipy.optimize.linear_sum_assignment`), maximising the summed share of each
-name's group over its mode, first for the lateral names (wobble, twist, weave, rider
-lean) and then for the vertical ones among the modes left, so a steer mode is never
-taken by pitch or bounce.  A name needs its group's share ≥ :data:`MIN_SHARE`; the
-vertical names also need the vertical shares to outweigh the lateral ones; the wobble
-also needs its steering assembly (steer + twist + front-tyre shares) to be at least
-:data:`FRONT_TO_FRAME` of the frame's share (the weave-like oscillations that carry some
-steer in strongly coupled low-speed turns have ≤ 0.54 of it, every wobble ≥ 1.27 on the
-grids below).  A pair *swings* (:func:`swings`) if it completes a visible cycle; capsize
-is the slowest aperiodic mode with a frame share ≥ :data:`CAPSIZE_MIN_SHARE` (in turns it
-coalesces with the speed mode into a slow, heavily damped pair).  Names are therefore
-from shapes, with frequency used only to tell swinging from aperiodic modes.  Modes left
-over are named by their largest group: ``steer``, ``twist (other)``, ``lateral``,
-``lean``, ``vertical``, ``longitudinal``, ``tyre relaxation``, ``compensator``
-(aperiodic ones with an ``(aperiodic)`` suffix; an aperiodic longitudinal mode slower
-than 1 rad/s is ``speed``, a faster one ``longitudinal slip``).
-
-Survey (sl2001 and the gsxr1000 parameter set, rolls 0–45 deg of Ω plus 48 and 50 deg ×
-the 35 speeds of Ω, 630 trims each): exactly one wobble, weave, capsize and rider lean at
-every trim; wobble 31.7–47.8 rad/s (sl2001) and 33.0–51.6 rad/s (gsxr1000); the wobble's
-damped frequency changes between neighbouring grid trims by at most 13 % on Ω and 14.6 %
-with the 48–50 deg rows (sl2001), 10.5 % and 13.4 % (gsxr1000; the largest steps at 7–9
-m/s and large roll, where wobble, bounce and pitch share their shapes).  In
-sl2001 above about 50 m/s the wobble and the frame-twist mode share steer and twist almost
-equally (both ≈ 0.37/0.33); the wobble is then the one with the larger steer share, the
-lower branch (38–47 rad/s), which continues the low-speed wobble.  Checked by
-``tests/plant/test_modes.py`` (the whole survey: ``-m slow -k whole_grid``).
+Participation shares per state group and a one-to-one assignment of the oscillatory
+names (wobble, weave, twist, rider lean, …); see docs/design_notes.md ("Mode names")
+for the groups, the rules and the survey that checks them.
 """
 
 from __future__ import annotations

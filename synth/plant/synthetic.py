@@ -1,49 +1,8 @@
 """A synthetic test plant: a small linear model family with the structure of the real one.
 
-**This is a test fixture, not the motorcycle.**  It exists so that the design code
-(criteria, optimisers, robustness analyses) can be developed and tested before the
-calibrated motorcycle model lands, and so that benchmarks run at the real grid size.
-Its numbers are tuned to *behave* like the study's machine qualitatively; they are not
-derived from any motorcycle's parameters and must never be quoted as results.
-
-Structure (same interface as the real plant, see :mod:`synth.lti`):
-
-* input 0: compensator torque T on the steering assembly (N·m, positive-steer sense);
-  inputs 1, 2: road displacement under the front / rear wheel (m);
-* output 0: steer angle δ (rad), a configuration coordinate (C B = 0, D = 0).
-
-States (base model, 6)::
-
-    δ      steer angle (rad)                       θ    weave coordinate: a lumped
-    δ̇      steer rate (rad/s)                           yaw/roll freedom of the frame (rad)
-    f      front-tyre lag torque on the steering   θ̇    its rate (rad/s)
-           (first-order relaxation, τ = σ/V)        χ    capsize-like slow real mode
-
-Equations (V speed in m/s, r roll angle)::
-
-    I_s δ̈ = −k_δ δ − c_s δ̇ + f + e θ + ε_χ χ + T + g_f(r) d_f
-    I_w θ̈ = −k_w(V) θ − c_w(V, r) θ̇ + h V δ̇ + w_f(r) d_f + w_r(r) d_r
-    τ ḟ   = −f + κ(V, r) δ̇                         (lag torque: negative steer damping)
-    χ̇     = λ_c(V) χ + ε_θ θ̇
-
-* **Wobble** (≈ 50 rad/s = √(k_δ/I_s)): the lag torque f feeds energy into the steer
-  with a gain κ growing with speed (and with roll at low speed), so without a damper
-  the mode is unstable above about 25 m/s; a damper c adds c to the steer damping.
-* **Weave** (10 → 28 rad/s, rising with speed): the locked-steer frame mode c_w(V) loses
-  damping with speed and is unstable at high speed with the steering locked; the
-  steer-rate coupling h V δ̇ through the steering compliance returns damping
-  ∝ −e h V K/(K² + ω² c_t²) (K = k_δ − I_s ω², c_t the total steer damping), which a
-  large damper c_t erodes.  Hence a damper has an interior optimum: too little and
-  wobble is unstable, too much and weave is.
-* **Road forcing** enters only through roll-dependent gains (zero when upright, so
-  P11 ≡ 0 under straight running): into the steer (wobble, growing with roll) and into
-  the frame (weave, peaking near 15 deg roll).
-* **Capsize** χ: a real eigenvalue, unstable at low speed, weakly coupled.  Its
-  eigenvalue stays real, so the stability constraint (|Im λ| > 1 rad/s) ignores it.
-
-``extra_modes`` pads the model with well-damped second-order modes (3–150 rad/s,
-ζ 0.3–0.6: suspension, rider, tyre carcass) weakly coupled to the steer, so benchmarks
-run at a realistic state size (6 + 2·extra_modes states).
+**This is a test fixture, not the motorcycle**: its numbers behave like the study's
+machine qualitatively and must never be quoted as results.  Its states, equations and
+modes are described in docs/design_notes.md ("The synthetic test plant").
 
 Example::
 
