@@ -29,7 +29,7 @@ from synth.plant.linear import linearize
 from synth.plant.model import Motorcycle
 from synth.plant.modes import Mode, classify
 from synth.plant.params import MotorcycleParameters, load_parameters
-from synth.plant.trim import Trim, TrimSolver
+from synth.plant.trim import Trim, TrimSolver, mirror
 
 #: Bump when the model equations change (part of every cache key).
 MODEL_VERSION = f"plant-2/{KINEMATICS_VERSION}"   # plant-2: relaxed slip angles, SEL 2004 MF-MC
@@ -69,7 +69,6 @@ class Plant:
             raise TrimError(f"no steady turn at roll {roll_deg:g} deg, speed {speed:g} m/s: "
                             "speed must be positive")
         if roll_deg < 0:
-            from synth.plant.trim import mirror
             return mirror(self.model, self.trim(-roll_deg, speed))
         up = self._upright.get(speed)
         if up is None:

@@ -12,6 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from synth.errors import ParameterError
+
 #: State groups (a coordinate and its rate; prefixes for families of states).
 GROUPS: dict[str, tuple[str, ...]] = {
     "steer": ("steer", "steer_rate"),
@@ -225,7 +227,6 @@ def classify(A: np.ndarray, state_names: tuple[str, ...], mass_matrix: np.ndarra
     del mass_matrix, speed_names, length          # not needed by participation shares
     state_names = tuple(state_names)
     if A.shape != (len(state_names), len(state_names)):
-        from synth.errors import ParameterError
         raise ParameterError(f"classify: A is {A.shape}, but {len(state_names)} state names given")
     lam, P = participation(A)
     keep = [i for i in range(len(lam)) if lam[i].imag >= -1e-9 * max(abs(lam[i]), 1.0)]

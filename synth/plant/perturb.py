@@ -29,6 +29,7 @@ import numpy as np
 
 from synth.errors import ParameterError
 from synth.lti import ModelGrid
+from synth.plant.engine import build_grid
 from synth.plant.params import MotorcycleParameters
 
 _TENSOR = {"xx": (0, 0), "yy": (1, 1), "zz": (2, 2), "xy": (0, 1), "xz": (0, 2), "yz": (1, 2)}
@@ -59,8 +60,6 @@ def trim_builder(params: MotorcycleParameters, roll_deg: float, speed: float
     """``values → one-trim ModelGrid`` at (roll_deg deg, speed m/s): the trim and linear model
     of ``params`` with the named scalars changed (rebuilt each call, never cached on disk,
     since sensitivity studies visit thousands of one-off parameter sets)."""
-    from synth.plant.engine import build_grid
-
     def build(values: Mapping[str, float]) -> ModelGrid:
         return build_grid(with_values(params, values), [roll_deg], [speed], cache=False,
                           workers=1)[0]

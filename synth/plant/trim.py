@@ -19,7 +19,7 @@ the right.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Iterable, Sequence
+from typing import Sequence
 
 import numpy as np
 
@@ -303,16 +303,16 @@ class TrimSolver:
     def grid(self, rolls_deg: Sequence[float], speeds: Sequence[float]) -> list[list[Trim]]:
         """Trims at every (speed, roll), speed-major; upright trims continued in speed."""
         out = []
-        previous = None
+        previous: tuple[np.ndarray, float] | None = None     # (packed upright trim, its speed)
         for V in speeds:
             guess = None
             if previous is not None:
-                guess = previous.copy()
+                guess, prev_speed = previous[0].copy(), previous[1]
                 names = [self.model.state_names[i] for i in self._unknown_states]
                 guess[names.index("front_spin")] *= V / prev_speed
                 guess[names.index("rear_spin")] *= V / prev_speed
             up = self.upright(V, guess)
-            previous, prev_speed = self._pack(up.x, up.w), V
+            previous = (self._pack(up.x, up.w), V)
             positive = sorted(r for r in rolls_deg if r >= 0)
             path = dict(zip(positive, self.roll_path(V, positive, start=up)))
             out.append([path[r] if r >= 0 else mirror(self.model, path[-r]) for r in rolls_deg])
