@@ -6,7 +6,7 @@ import argparse
 
 from synth.cli import add_json_flag
 from synth.design.criteria import GAMMA, ROADS, normalise_criterion
-from synth.design.plant_source import add_plant_argument, load_plant
+from synth.design.plant_source import add_plant_argument, add_plant_family_argument, load_plant
 from synth.errors import ParameterError
 from synth.networks import parse_values
 
@@ -16,6 +16,7 @@ examples:
   synth optimize SC-4 --criterion Jt --start c1=10,c2=3.33,k=416.67,b=0.667 --random 2
   synth optimize "p(c1,s(k,c2))" --criterion Jt --plant synthetic:small
   synth optimize --table --plant synthetic        # Tables 3 and 4 for SC-1..SC-5
+  synth optimize SC-2 --criterion Jf --plant-family default   # robust: 9 machines x 560 trims
 
 NETWORK is SC-1..SC-5 or a network string (s = series, p = parallel; k spring N·m/rad,
 c damper N·m·s/rad, b inerter kg·m²).  SQP starts from the hand design (the study's where
@@ -58,11 +59,44 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--table", action="store_true",
                         help="optimise SC-1..SC-5 on Jt and Jf: the study's Tables 3 and 4")
     add_plant_argument(parser)
+    add_plant_family_argument(parser)
+    parser.add_argument("--family-jobs", type=int, default=2, metavar="N",
+                        help="--plant-family: processes building the variants' grids (default 2)")
     add_json_flag(parser)
     parser.set_defaults(handler=optimize_command)
 
 
+def _family(args: argparse.Namespace):
+    """The family problem of --plant-family (None without it)."""
+    if getattr(args, "plant_family", None) is None:
+        return None
+    if args.plant is not None:
+        raise ParameterError("give --plant or --plant-family, not both (a family names its "
+                             "own parameter set)")
+    if args.table:
+        raise ParameterError("--table is the study's tables on one plant; drop --plant-family")
+    from synth.family.problem import load_plant_family
+    return load_plant_family(args.plant_family, workers=args.family_jobs)
+
+
+def _with_family(result: dict, family, network, criterion: str, json_out: bool):
+    report = family.report(result["params"], network if network else result["network"], criterion)
+    result = dict(result, family=dict(report, name=family.family.name if family.family else None,
+                                      grid_build_s=round(family.build_seconds, 3)))
+    if json_out:
+        return result
+    lines = [summary_text(result),
+             f"  over the family: {len(family.machines)} machines x trims = {report['models']} "
+             f"models; worst variant {report['worst_variant']}"]
+    for row in report["variants"]:
+        j = "undefined" if row["J"] is None else f"{row['J']:.6g}"
+        lines.append(f"    {row['variant']:<12} {criterion} = {j:<10} "
+                     f"{'admissible' if row['stable'] else 'NOT admissible'}")
+    return "\n".join(lines)
+
+
 def optimize_command(args: argparse.Namespace):
+    family = _family(args)
     if args.table:
         from synth.design.tables import format_markdown, study_tables
         grid, fr = load_plant(args.plant)
@@ -73,13 +107,18 @@ def optimize_command(args: argparse.Namespace):
         raise ParameterError("give a NETWORK (e.g. SC-2) or --table")
     criterion = normalise_criterion(args.criterion)
     if args.method == "convex":
-        return _convex(args, criterion)
+        out = _convex(args, criterion, family)
+        if family is None or args.order is not None:
+            return out
+        return _with_family(out, family, args.network, criterion, args.json)
     starts = [parse_values(s) for s in args.start] if args.start else None
     from synth.design.sqp import optimize_network
-    grid, fr = load_plant(args.plant)
+    grid, fr = (family.problem, None) if family is not None else load_plant(args.plant)
     result = optimize_network(args.network, grid, fr, criterion, starts=starts,
                               n_random=args.random, seed=args.seed, max_iter=args.max_iter,
                               gamma=args.gamma, road=args.road)
+    if family is not None:
+        return _with_family(result.to_dict(), family, args.network, criterion, args.json)
     return result.to_dict() if args.json else summary_text(result.to_dict())
 
 
@@ -106,7 +145,7 @@ def summary_text(result: dict) -> str:
     return "\n".join(lines)
 
 
-def _convex(args: argparse.Namespace, criterion: str):
+def _convex(args: argparse.Namespace, criterion: str, family=None):
     """Dispatch to the convex design (synth.design.convex.optimize_convex, J_f only)."""
     try:
         from synth.design.convex import optimize_convex
@@ -114,7 +153,7 @@ def _convex(args: argparse.Namespace, criterion: str):
         raise ParameterError(f"--method convex is not available in this build ({exc})") from None
     if args.start:
         raise ParameterError("--start is an SQP option; the convex method takes its own starts")
-    grid, fr = load_plant(args.plant)
+    grid, fr = (family.problem, None) if family is not None else load_plant(args.plant)
     network = args.network if args.order is None else None
     result = optimize_convex(network, grid, fr, criterion, order=args.order,
                              gamma=args.gamma, road=args.road,

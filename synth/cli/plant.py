@@ -15,6 +15,7 @@ examples:
   synth plant modes --params sl2001 --roll 15 --speed 30 --network c --params-of-network c=6.944
   synth plant build --params sl2001 --grid paper
   synth plant export --params sl2001 -o plant.npz
+  synth plant export --params gsxr1000 -o gsxr.npz && synth optimize SC-2 --plant gsxr.npz
   synth plant whipple --speeds 0,0.5,1,1.5,2,2.5,3,3.5,4,4.5,5,5.5,6,6.5,7,7.5,8,8.5,9,9.5,10 --json
 
 Conventions: SAE axes (x forward, y right, z down); roll and steer positive to the right;
@@ -25,7 +26,8 @@ or a JSON file of the sl2001 layout.  The steering damper is not part of the pla
 
 def _common(parser: argparse.ArgumentParser, trim_point: bool = True) -> None:
     parser.add_argument("--params", default="sl2001", metavar="NAME",
-                        help="parameter set name (synth/data) or JSON path (default sl2001)")
+                        help="parameter set name (sl2001, gsxr1000 = the calibrated machine, gsxr1000_v1) "
+                             "or JSON path (default sl2001)")
     parser.add_argument("--tyre", default="mfmc", choices=("mfmc", "linear"),
                         help="tyre model (default mfmc, the study's motorcycle Magic Formula)")
     if trim_point:
@@ -115,9 +117,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     whipple.set_defaults(handler=whipple_command)
 
 
+def _parameters(args):
+    """``--params``: a parameter-set name (gsxr1000 = the calibrated parameter file) or a
+    JSON path (synth.family.spec.resolve_parameter_file), with the chosen tyre model."""
+    from synth.plant import load_parameters
+    if args.params in ("whipple", "whipple_benchmark"):
+        return load_parameters(args.params)
+    from synth.family.spec import resolve_parameter_file
+    return load_parameters(str(resolve_parameter_file(args.params)), tyre=args.tyre)
+
+
 def _plant(args):
-    from synth.plant import Plant, load_parameters
-    return Plant(load_parameters(args.params, tyre=args.tyre))
+    from synth.plant import Plant
+    return Plant(_parameters(args))
 
 
 def trim_command(args) -> dict:
@@ -169,10 +181,10 @@ def modes_command(args) -> dict:
 
 
 def build_command(args) -> dict:
-    from synth.plant import build_grid, load_parameters
+    from synth.plant import build_grid
     from synth.plant.engine import _grid_paths
 
-    params = load_parameters(args.params, tyre=args.tyre)
+    params = _parameters(args)
     rolls, speeds = _grid_axes(args)
     start = time.perf_counter()
     grid, _ = build_grid(params, rolls, speeds, workers=args.workers, refresh=args.no_cache)
@@ -183,12 +195,12 @@ def build_command(args) -> dict:
 
 
 def export_command(args) -> dict:
-    from synth.plant import build_grid, load_parameters
+    from synth.plant import build_grid
     from synth.cli._paths import writable_file
     from synth.plant.export import export_grid
 
     writable_file(args.output, "-o/--output")
-    params = load_parameters(args.params, tyre=args.tyre)
+    params = _parameters(args)
     rolls, speeds = _grid_axes(args)
     grid, _ = build_grid(params, rolls, speeds, workers=args.workers)
     return export_grid(grid, args.output)

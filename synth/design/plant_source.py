@@ -7,15 +7,28 @@
   absent, a clear error suggests the fixture);
 * ``synthetic``: the synthetic *test* plant (:mod:`synth.plant.synthetic`) on the study's
   560-trim grid Ω; ``synthetic:small``: its 4 × 4 grid (fast demos);
-* a path to a ModelGrid ``.npz`` (``ModelGrid.save``); a FrequencyResponseSet saved next
+* a path to a ModelGrid ``.npz`` (``ModelGrid.save``, or a ``synth plant export`` file,
+  whose design-frequency responses are then used); a FrequencyResponseSet saved next
   to it as ``<stem>.fr.npz`` (``FrequencyResponseSet.save``) is used if present and
-  compatible, otherwise the responses are computed once and kept in the disk cache.
+  compatible, otherwise the responses are computed once and kept in the disk cache;
+* a parameter set: a name (``gsxr1000`` = the calibrated machine's parameter file,
+  ``gsxr1000_v1``, ``sl2001``, or any ``synth/data/<name>.json`` of the layout) or a path
+  to a parameter JSON file of the sl2001 layout (e.g. an edited copy of
+  ``synth/data/gsxr1000_params.json``).  Its 560-trim grid Ω is built by the plant engine
+  (:func:`synth.plant.build_grid`, about 18 s on one core, split over the CPUs) and
+  cached under the engine's version key (model code + every parameter), so a changed
+  parameter is a new plant and an unchanged one is read back.
+
+A machine *family* (``--plant-family FILE``) is read by
+:func:`synth.family.problem.load_plant_family`.
 """
 
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
+
+import numpy as np
 
 from synth.design.cache import frequency_responses
 from synth.design.criteria import check_compatible
@@ -57,14 +70,41 @@ def load_plant(spec: str | None) -> tuple[ModelGrid, FrequencyResponseSet]:
                                                                               PAPER_SPEEDS)
         return grid, frequency_responses(grid)
     path = Path(spec)
+    if path.suffix == ".json" or (not path.exists() and path.suffix == ""):
+        return _parameter_plant(spec)
     if not path.exists():
         raise PlantNotAvailableError(
-            f"plant {spec!r} is neither 'synthetic', 'synthetic:small' nor an existing file")
+            f"plant {spec!r} is neither 'synthetic', 'synthetic:small', an existing .npz "
+            "file, a parameter-set name nor a parameter .json file")
     grid = _load_grid(path)
     return grid, _responses_for(grid, path)
 
 
+def _parameter_plant(spec: str) -> tuple[ModelGrid, FrequencyResponseSet]:
+    """The grid Ω of a parameter-set name or JSON file, built and cached by the engine."""
+    from synth.family.spec import resolve_parameter_file
+    from synth.plant import build_grid, load_parameters
+
+    try:
+        path = resolve_parameter_file(spec)
+    except SynthError as exc:
+        raise PlantNotAvailableError(
+            f"plant {spec!r} is neither 'synthetic', 'synthetic:small', an existing .npz "
+            f"file, a parameter-set name nor a parameter .json file ({exc})") from None
+    params = load_parameters(str(path))
+    if DEFAULT_PLANT.exists():                      # the shipped grid of the same machine
+        from synth.family.grids import grid_version
+        shipped = _load_grid(DEFAULT_PLANT)
+        if shipped.version == grid_version(params):
+            return shipped, _responses_for(shipped, DEFAULT_PLANT)
+    grid, _ = build_grid(params, PAPER_ROLLS_DEG, PAPER_SPEEDS)
+    return grid, frequency_responses(grid)
+
+
 def _responses_for(grid: ModelGrid, path: Path) -> FrequencyResponseSet:
+    exported = _exported_responses(grid, path)
+    if exported is not None:
+        return exported
     sibling = path.with_name(path.stem + ".fr.npz")
     if sibling.exists():
         try:
@@ -76,9 +116,36 @@ def _responses_for(grid: ModelGrid, path: Path) -> FrequencyResponseSet:
     return frequency_responses(grid)
 
 
+def _exported_responses(grid: ModelGrid, path: Path) -> FrequencyResponseSet | None:
+    """The design-frequency responses a ``synth plant export`` file carries, if any."""
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            if "G_design" not in z.files:
+                return None
+            fr = FrequencyResponseSet(
+                omega=z["omega_design"], G=z["G_design"], P_front=z["P_front_design"],
+                P_rear=z["P_rear_design"], roll_deg=z["roll_deg"], speed=z["speed"],
+                wheelbase=z["wheelbase"], version=str(z["version"]))
+        check_compatible(grid, fr)
+        return fr
+    except (SynthError, OSError, KeyError, ValueError):
+        return None
+
+
 def add_plant_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--plant", default=None, metavar="PLANT",
-        help="'synthetic' (test plant on the 560-trim grid), 'synthetic:small' (4x4 grid), or a "
-             "ModelGrid .npz path; default: the shipped calibrated GSX-R1000 plant "
-             "(synth/data/plant_gsxr1000.npz)")
+        help="'synthetic' (test plant on the 560-trim grid), 'synthetic:small' (4x4 grid), a "
+             "ModelGrid .npz path (also a 'synth plant export' file), or a parameter set: a "
+             "name (gsxr1000, gsxr1000_v1, sl2001) or a parameter .json file, built over the "
+             "560 trims by the plant engine and cached; default: the shipped calibrated "
+             "GSX-R1000 plant (synth/data/plant_gsxr1000.npz)")
+
+
+def add_plant_family_argument(parser: argparse.ArgumentParser) -> None:
+    """``--plant-family FILE``: design over a machine family's variants × trims."""
+    parser.add_argument(
+        "--plant-family", default=None, metavar="FILE",
+        help="design over a machine family (TOML/JSON, schema synth.family.spec; 'default' "
+             "= synth/data/family_gsxr1000.toml): the nominal machine and 8 design variants "
+             "x 560 trims; reports every variant and the worst")

@@ -18,12 +18,16 @@ P_rear_design
 omega_plot         (400,)                 dense plotting grid, 10^0 … 10^2.5 rad/s
 G_plot, P11_plot   (n, 400) complex       as above on the plotting grid
 version            ()                     plant version key (model + parameters)
+meta               ()                     JSON {version, states, outputs}: the
+                                          ``ModelGrid.save`` key, so ``ModelGrid.load``
+                                          and ``--plant FILE`` read this file
 schema             ()                     this table as text
 =================  =====================  ==========================================
 """
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -43,6 +47,8 @@ def export_grid(grid: ModelGrid, path: str | Path) -> dict:
         outputs=np.array(grid.outputs), omega_design=design.omega, G_design=design.G,
         P11_design=design.P11, P_front_design=design.P_front, P_rear_design=design.P_rear,
         omega_plot=plot.omega, G_plot=plot.G, P11_plot=plot.P11, version=np.array(grid.version),
+        meta=np.array(json.dumps({"version": grid.version, "states": list(grid.states),
+                                  "outputs": list(grid.outputs)})),
         schema=np.array(__doc__),
     )
     return {"path": str(path), "models": len(grid), "states": grid.state_count,
