@@ -21,6 +21,7 @@ def test_the_calibrated_parameter_set_by_name_is_the_shipped_plant():
     assert np.array_equal(grid.A, shipped.A) and len(fr) == 560
 
 
+@pytest.mark.slow        # a fresh cache derives the kinematics code first (~30 s)
 def test_an_edited_parameter_file_is_built_by_the_engine_and_cached(tmp_path, monkeypatch):
     monkeypatch.setenv("SYNTH_CACHE_DIR", str(tmp_path / "cache"))
     monkeypatch.setattr(plant_source, "PAPER_ROLLS_DEG", (0.0, 30.0))     # 2 trims: fast

@@ -8,29 +8,11 @@ from synth.design.criteria import evaluate_network
 from synth.design.problem import DesignProblem
 from synth.design.sqp import optimize_network
 from synth.family.grids import stack_grids
-from synth.family.problem import problem_from_grids
-from synth.family.spec import Machine
-from synth.lti import FrequencyResponseSet
 from synth.networks import resolve_network
-from synth.plant.synthetic import SyntheticParameters, synthetic_grid
-
-ROLLS, SPEEDS = (0, 30, 45), (10, 40, 70)
-
-
-@pytest.fixture(scope="module")
-def family():
-    variants = {"nominal": SyntheticParameters(),
-                "soft frame": SyntheticParameters(frame_damping_ref=40.0),
-                "stiff steer": SyntheticParameters(steer_stiffness=900.0, steer_inertia=0.33),
-                "slow tyre": SyntheticParameters(relaxation_length=0.13)}
-    grids = [synthetic_grid(ROLLS, SPEEDS, params=p) for p in variants.values()]
-    responses = [FrequencyResponseSet.from_grid(g) for g in grids]
-    machines = [Machine(name, {}) for name in variants]
-    return problem_from_grids(grids, machines, responses=responses)
 
 
 def test_the_union_is_every_variant_with_its_own_slow_bounds(family):
-    n = len(ROLLS) * len(SPEEDS)
+    n = 9                                   # 3 rolls x 3 speeds (conftest)
     assert len(family) == 4 * n
     assert list(np.bincount(family.variant)) == [n] * 4
     for k in range(4):
