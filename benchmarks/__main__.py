@@ -38,6 +38,7 @@ AREAS = {
     "realisation": "bench_realize",
     "search throughput": "bench_search",
     "network admittances": "bench_networks",
+    "robust designs (machine family)": "bench_family",
 }
 
 
@@ -67,6 +68,14 @@ TARGETS = (
     ("9", "speed-up with 2 workers ≥ 1.8×", "bench_search", ("speed-up",), "≥ 1.8×"),
     ("9", "throughput in topologies per minute recorded", "bench_search", ("throughput",),
      "topologies per minute"),
+    ("19", "robust SQP of SC-2 on J_f over 9 variants ≤ 60 s on 2 cores", "bench_family",
+     ("robust SQP", "SC-2"), "≤ 60 s"),
+    ("19", "convex SC-5 over 9 variants ≤ 90 s", "bench_family", ("convex SC-5", "9 variants"),
+     "≤ 90 s"),
+    ("19", "out-of-sample validation speed-up with 2 workers ≥ 1.8×", "bench_family",
+     ("out-of-sample", "speed-up"), "≥ 1.8×"),
+    ("19", "peak memory for 5040 models < 2 GiB", "bench_family", ("peak memory", "5040"),
+     "< 2 GiB"),
 )
 
 

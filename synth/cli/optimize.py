@@ -80,7 +80,9 @@ def _family(args: argparse.Namespace):
 
 
 def _with_family(result: dict, family, network, criterion: str, json_out: bool):
-    report = family.report(result["params"], network if network else result["network"], criterion)
+    adm = result.get("admittance")
+    report = (family.report_admittance(adm["num"], adm["den"], criterion) if adm else
+              family.report(result["params"], network if network else result["network"], criterion))
     result = dict(result, family=dict(report, name=family.family.name if family.family else None,
                                       grid_build_s=round(family.build_seconds, 3)))
     if json_out:

@@ -65,17 +65,25 @@ class FamilyProblem:
 
     def report(self, values: Mapping[str, float] | np.ndarray, network: Any,
                criterion: str = "Jf") -> dict[str, Any]:
-        """``criterion`` and the rule's verdict of a design on the union and on each
-        machine; ``worst_variant`` names the machine where J is largest (the union's
-        value) and ``inadmissible`` lists machines where the rule fails."""
-        from synth.design.criteria import evaluate_network
+        """``criterion`` and the rule's verdict of a network design on the union and on
+        each machine (see :meth:`report_admittance`)."""
         from synth.networks import resolve_network
 
         net = resolve_network(network) if isinstance(network, str) else network
-        union = evaluate_network(net, values, self.problem, criterion=criterion)
+        num, den = net.admittance(values)
+        return self.report_admittance(num, den, criterion)
+
+    def report_admittance(self, num, den, criterion: str = "Jf") -> dict[str, Any]:
+        """``criterion`` and the rule's verdict of Y = num/den on the union and on each
+        machine; ``worst_variant`` names the machine where J is largest (the union's
+        value) and ``inadmissible`` lists machines where the rule fails."""
+        from synth.design.criteria import evaluate_admittance
+
+        num, den = np.asarray(num, float), np.asarray(den, float)
+        union = evaluate_admittance(num, den, None, self.problem, criterion=criterion)
         rows = []
         for k, m in enumerate(self.machines):
-            res = evaluate_network(net, values, self.variant_problem(k), criterion=criterion)
+            res = evaluate_admittance(num, den, None, self.variant_problem(k), criterion=criterion)
             rows.append({"variant": m.name, "kind": m.kind, "J": res.J, "stable": bool(res.stable),
                          "worst": dict(res.worst),
                          "margin": None if res.stability is None else float(res.stability.margin)})

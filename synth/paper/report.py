@@ -29,7 +29,7 @@ from synth.paper.context import PaperContext, json_safe
 from synth.paper.tables import Table, fmt
 
 #: The plan: section modules of :mod:`synth.paper.sections`, in order.
-PLAN = ("model", "plant", "hand", "optimised", "robustness", "convex", "search", "realisation",
+PLAN = ("model", "plant", "hand", "optimised", "robustness", "convex", "search", "robust", "realisation",
         "admissibility", "comparison")
 
 
