@@ -7,7 +7,7 @@ import argparse
 from synth.cli import add_json_flag
 from synth.design.criteria import CRITERIA, GAMMA, ROADS, evaluate_admittance, normalise_criterion
 from synth.design.parameterisation import BiquadraticParameterisation, design_target
-from synth.design.plant_source import add_plant_argument, load_plant
+from synth.design.plant_source import add_plant_argument, add_plant_family_argument, load_plant
 from synth.errors import ParameterError
 from synth.networks import Biquadratic, parse_values
 
@@ -43,6 +43,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--road", default="wheelbase", choices=ROADS,
                         help="road input: both wheels with wheelbase delay, or front only")
     add_plant_argument(parser)
+    add_plant_family_argument(parser)
     add_json_flag(parser)
     parser.set_defaults(handler=evaluate_command)
 
@@ -69,6 +70,16 @@ def evaluate_command(args: argparse.Namespace) -> dict:
     normalise_criterion(args.criterion)          # fail before the plant is loaded
     params = parse_values(args.params)
     num, den, response = admittance_from(args.network, params)
+    if getattr(args, "plant_family", None) is not None:
+        if args.plant is not None:
+            raise ParameterError("give --plant or --plant-family, not both")
+        from synth.family.problem import load_plant_family
+        family = load_plant_family(args.plant_family)
+        problem = family.problem.with_settings(gamma=args.gamma, road=args.road)
+        family.problem = problem
+        out = family.report_admittance(num, den, normalise_criterion(args.criterion))
+        out.update(network=args.network, params=params)
+        return out
     grid, fr = load_plant(args.plant)
     res = evaluate_admittance(num, den, response(fr.omega), grid, fr, args.criterion,
                               args.gamma, args.road)

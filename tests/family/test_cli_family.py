@@ -39,3 +39,13 @@ def test_a_bad_family_file_or_two_plants_end_in_one_line(capsys, tmp_path):
     assert code == 2 and "unknown parameter path" in err and len(err.strip().splitlines()) == 1
     code, _, err = run(capsys, "optimize", "SC-1", "--plant-family", str(bad), "--plant", "synthetic")
     assert code == 2 and "not both" in err
+
+
+def test_evaluate_over_a_family_reports_every_variant(capsys, monkeypatch):
+    import synth.family.problem as fp
+    monkeypatch.setattr(fp, "load_plant_family", lambda path, workers=2: synthetic_family())
+    code, out, _ = run(capsys, "evaluate", "SC-1", "--params", "c=6.944", "--criterion", "Jf",
+                       "--plant-family", "x", "--json")
+    data = json.loads(out)
+    assert code == 0 and len(data["variants"]) == 4 and data["models"] == 36
+    assert data["J"] == pytest.approx(max(r["J"] for r in data["variants"]))
