@@ -16,6 +16,7 @@ examples:
   synth plant build --params sl2001 --grid paper
   synth plant export --params sl2001 -o plant.npz
   synth plant export --params gsxr1000 -o gsxr.npz && synth optimize SC-2 --plant gsxr.npz
+  synth plant family -o union.npz && synth search --plant union.npz --max-elements 3 --store s.sqlite
   synth plant whipple --speeds 0,0.5,1,1.5,2,2.5,3,3.5,4,4.5,5,5.5,6,6.5,7,7.5,8,8.5,9,9.5,10 --json
 
 Conventions: SAE axes (x forward, y right, z down); roll and steer positive to the right;
@@ -105,6 +106,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     _grid_options(export)
     export.add_argument("--workers", type=int, default=None)
     export.set_defaults(handler=export_command)
+
+    family = sub.add_parser("family", help="a machine family's variants x trims as one grid .npz",
+                            epilog=EXAMPLES, formatter_class=fmt,
+                            description="Build (or read from the cache) the grids of a machine "
+                                        "family's design variants and write their union as a "
+                                        "ModelGrid .npz (+ .fr.npz): --plant PATH then designs "
+                                        "over the family in every command (search, bound).")
+    family.add_argument("family", nargs="?", default="default",
+                        help="family file (TOML/JSON; default: synth/data/family_gsxr1000.toml)")
+    family.add_argument("-o", "--output", required=True, help="output .npz path")
+    family.add_argument("--jobs", type=int, default=2, help="processes building grids (2)")
+    add_json_flag(family)
+    family.set_defaults(handler=family_command)
 
     whipple = sub.add_parser("whipple", help="benchmark bicycle eigenvalues (Whipple limit)",
                              epilog=EXAMPLES, formatter_class=fmt,
@@ -204,6 +218,18 @@ def export_command(args) -> dict:
     rolls, speeds = _grid_axes(args)
     grid, _ = build_grid(params, rolls, speeds, workers=args.workers)
     return export_grid(grid, args.output)
+
+
+def family_command(args) -> dict:
+    from synth.cli._paths import writable_file
+    from synth.family.problem import load_plant_family, save_union
+
+    writable_file(args.output, "-o/--output")
+    start = time.perf_counter()
+    fam = load_plant_family(args.family, workers=args.jobs)
+    out = save_union(fam, args.output)
+    out["seconds"] = round(time.perf_counter() - start, 3)
+    return out
 
 
 def whipple_command(args) -> dict:

@@ -30,7 +30,8 @@ from synth.family.grids import GridBuild, build_grids, stack_grids, stack_respon
 from synth.family.spec import Family, Machine, design_variants, load_family
 from synth.lti import PAPER_ROLLS_DEG, PAPER_SPEEDS
 
-__all__ = ["FamilyProblem", "family_problem", "problem_from_grids", "load_plant_family"]
+__all__ = ["FamilyProblem", "family_problem", "problem_from_grids", "load_plant_family",
+           "save_union"]
 
 
 @dataclass
@@ -93,6 +94,27 @@ class FamilyProblem:
         return {"criterion": criterion, "J": union.J, "stable": bool(union.stable),
                 "models": len(self), "variants": rows, "worst_variant": worst["variant"],
                 "worst": where, "inadmissible": [r["variant"] for r in rows if not r["stable"]]}
+
+
+def save_union(family: FamilyProblem, path) -> dict[str, Any]:
+    """Write the union grid as a ModelGrid ``.npz`` (plus ``variant``, ``trim`` and
+    ``machines`` keys: the index map) and its responses as ``<stem>.fr.npz``, so that any
+    ``--plant PATH`` (the search, ``synth bound``) designs over the family's variants."""
+    import json
+    from pathlib import Path
+
+    path = Path(path)
+    g = family.problem.grid
+    meta = json.dumps({"version": g.version, "states": list(g.states), "outputs": list(g.outputs)})
+    with open(path, "wb") as fh:
+        np.savez_compressed(fh, A=g.A, B=g.B, C=g.C, D=g.D, roll_deg=g.roll_deg, speed=g.speed,
+                            wheelbase=g.wheelbase, meta=np.array(meta), variant=family.variant,
+                            trim=family.trim,
+                            machines=np.array(json.dumps([m.as_dict() for m in family.machines])))
+    fr_path = path.with_name(path.stem + ".fr.npz")
+    family.problem.fr.save(fr_path)
+    return {"path": str(path), "responses": str(fr_path), "models": len(g),
+            "machines": [m.name for m in family.machines], "version": g.version}
 
 
 def problem_from_grids(grids, machines: Sequence[Machine], gamma: float = 16.0,

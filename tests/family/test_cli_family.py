@@ -49,3 +49,15 @@ def test_evaluate_over_a_family_reports_every_variant(capsys, monkeypatch):
     data = json.loads(out)
     assert code == 0 and len(data["variants"]) == 4 and data["models"] == 36
     assert data["J"] == pytest.approx(max(r["J"] for r in data["variants"]))
+
+
+def test_plant_family_writes_a_union_that_plant_reads(capsys, monkeypatch, tmp_path):
+    import synth.family.problem as fp
+    monkeypatch.setattr(fp, "load_plant_family", lambda path, workers=2: synthetic_family())
+    out_path = tmp_path / "union.npz"
+    code, out, _ = run(capsys, "plant", "family", "-o", str(out_path), "--json")
+    assert code == 0 and json.loads(out)["models"] == 36
+    code, out, _ = run(capsys, "evaluate", "SC-1", "--params", "c=6.944", "--criterion", "Jf",
+                       "--plant", str(out_path), "--json")
+    direct = synthetic_family().report({"c": 6.944}, "SC-1", "Jf")
+    assert code == 0 and json.loads(out)["J"] == pytest.approx(direct["J"], rel=1e-12)

@@ -43,3 +43,17 @@ def test_a_robust_design_is_admissible_on_every_design_variant(family):
     # and the nominal-only optimum is no better than the robust one on the family
     nominal = optimize_network("SC-2", family.variant_problem(0), None, "Jf", n_random=1, max_iter=40)
     assert res.J <= family.report(nominal.params, "SC-2", "Jf")["J"] + 1e-9
+
+
+def test_the_saved_union_is_a_plant_any_command_reads(family, tmp_path):
+    from synth.design.plant_source import load_plant
+    from synth.family.problem import save_union
+
+    save_union(family, tmp_path / "union.npz")
+    grid, fr = load_plant(str(tmp_path / "union.npz"))
+    assert grid.version == family.problem.grid.version and np.array_equal(grid.A, family.problem.grid.A)
+    assert np.array_equal(fr.G, family.problem.fr.G)
+    with np.load(tmp_path / "union.npz") as z:
+        assert np.array_equal(z["variant"], family.variant)
+    # the rule's bounds come from each model's own reference: the same as the family's
+    assert np.allclose(DesignProblem(grid, fr).slow_bound, family.problem.slow_bound)
