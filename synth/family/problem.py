@@ -68,10 +68,7 @@ class FamilyProblem:
                criterion: str = "Jf") -> dict[str, Any]:
         """``criterion`` and the rule's verdict of a network design on the union and on
         each machine (see :meth:`report_admittance`)."""
-        from synth.networks import resolve_network
-
-        net = resolve_network(network) if isinstance(network, str) else network
-        num, den = net.admittance(values)
+        num, den = admittance_of(network, values)
         return self.report_admittance(num, den, criterion)
 
     def report_admittance(self, num, den, criterion: str = "Jf") -> dict[str, Any]:
@@ -94,6 +91,15 @@ class FamilyProblem:
         return {"criterion": criterion, "J": union.J, "stable": bool(union.stable),
                 "models": len(self), "variants": rows, "worst_variant": worst["variant"],
                 "worst": where, "inadmissible": [r["variant"] for r in rows if not r["stable"]]}
+
+
+def admittance_of(network: Any, values: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
+    """(num, den) of a design: SC-1…SC-5 (SC-5 by its natural parameters), a network
+    string or a Network, with its values (the design's own parameterisation)."""
+    from synth.design.parameterisation import design_target
+
+    target = design_target(network)
+    return target.admittance(target.z_from(dict(values)))
 
 
 def save_union(family: FamilyProblem, path) -> dict[str, Any]:

@@ -89,18 +89,19 @@ def evaluate_machine(args) -> dict[str, Any]:
     """One task: build (or read) the machine's grid, judge every design on it."""
     family, machine, designs, criterion, rolls, speeds = args
     from synth.design.cache import frequency_responses
-    from synth.design.criteria import evaluate_network
+    from synth.design.criteria import evaluate_admittance
     from synth.design.problem import DesignProblem
     from synth.family.grids import cached_grid
+    from synth.family.problem import admittance_of
     from synth.family.spec import machine_parameters
-    from synth.networks import resolve_network
 
     start = time.perf_counter()
     grid, _, cached = cached_grid(machine_parameters(family, machine), rolls, speeds, workers=1)
     problem = DesignProblem(grid, frequency_responses(grid))
     J, ok = [], []
     for d in designs:
-        res = evaluate_network(resolve_network(d.network), d.values, problem, criterion=criterion)
+        num, den = admittance_of(d.network, d.values)
+        res = evaluate_admittance(num, den, None, problem, criterion=criterion)
         J.append(float("inf") if res.J is None or not np.isfinite(res.J) else float(res.J))
         ok.append(bool(res.stable))
     return {"J": J, "stable": ok, "seconds": time.perf_counter() - start, "cached": cached,
