@@ -57,6 +57,39 @@ def _build_chunk(args):
     return grid, unreachable
 
 
+def pool_context():
+    """A fork server (spawn where there is none) for this module's process pools: forking
+    a process that already runs threads (BLAS, pool feeders) can deadlock its children
+    (observed: both workers of a validation pool blocked on a futex)."""
+    import multiprocessing
+    if "forkserver" in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("forkserver")
+    return multiprocessing.get_context("spawn")
+
+
+def lookup_grid(params, rolls: Sequence[float] = PAPER_ROLLS_DEG,
+                speeds: Sequence[float] = PAPER_SPEEDS) -> tuple[ModelGrid, list] | None:
+    """(grid, unreachable) of ``params`` from the disk cache (or the shipped file), or None."""
+    rolls, speeds = list(map(float, rolls)), list(map(float, speeds))
+    version = grid_version(params)
+    path = cache_folder() / f"grid-{version}-{_axes_key(rolls, speeds)}.npz"
+    if path.exists():
+        try:
+            grid = ModelGrid.load(path)
+            with np.load(path, allow_pickle=False) as z:
+                unreachable = json.loads(str(z["unreachable"]))
+            if grid.version == version:
+                return grid, unreachable
+        except (OSError, KeyError, ValueError):
+            return None                                # a damaged entry is rebuilt
+    if SHIPPED.exists() and rolls == list(PAPER_ROLLS_DEG) and speeds == list(PAPER_SPEEDS):
+        shipped = ModelGrid.load(SHIPPED)
+        if shipped.version == version:
+            with np.load(SHIPPED, allow_pickle=False) as z:
+                return shipped, json.loads(str(z["unreachable"]))
+    return None
+
+
 def cached_grid(params, rolls: Sequence[float] = PAPER_ROLLS_DEG,
                 speeds: Sequence[float] = PAPER_SPEEDS, workers: int = 1,
                 cache: bool = True) -> tuple[ModelGrid, list[dict], bool]:
@@ -69,21 +102,10 @@ def cached_grid(params, rolls: Sequence[float] = PAPER_ROLLS_DEG,
         raise ParameterError("a grid needs at least one roll angle and one speed")
     version = grid_version(params)
     path = cache_folder() / f"grid-{version}-{_axes_key(rolls, speeds)}.npz"
-    if cache and path.exists():
-        try:
-            grid = ModelGrid.load(path)
-            with np.load(path, allow_pickle=False) as z:
-                unreachable = json.loads(str(z["unreachable"]))
-            if grid.version == version:
-                return grid, unreachable, True
-        except (OSError, KeyError, ValueError):
-            pass                                       # a damaged entry is rebuilt
-    if (cache and SHIPPED.exists() and rolls == list(PAPER_ROLLS_DEG)
-            and speeds == list(PAPER_SPEEDS)):
-        shipped = ModelGrid.load(SHIPPED)
-        if shipped.version == version:
-            with np.load(SHIPPED, allow_pickle=False) as z:
-                return shipped, json.loads(str(z["unreachable"])), True
+    if cache:
+        found = lookup_grid(params, rolls, speeds)
+        if found is not None:
+            return found[0], found[1], True
     from synth.plant.kinematics import generated_module
     generated_module()                                 # derive once, before any worker
     workers = max(1, min(int(workers), len(speeds)))
@@ -91,7 +113,7 @@ def cached_grid(params, rolls: Sequence[float] = PAPER_ROLLS_DEG,
     if workers == 1:
         parts = [_build_chunk((params, rolls, speeds))]
     else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
+        with ProcessPoolExecutor(max_workers=workers, mp_context=pool_context()) as pool:
             parts = list(pool.map(_build_chunk, [(params, rolls, c) for c in chunks]))
     by_point, unreachable = {}, []
     for grid, unr in parts:
@@ -138,13 +160,27 @@ def build_grids(family, machines, rolls: Sequence[float] = PAPER_ROLLS_DEG,
                 cache: bool = True) -> list[GridBuild]:
     """The grids of ``machines`` (members of ``family``), in order, built on ``workers``
     local processes (one machine per task), each cached on disk."""
-    tasks = [(family, m, list(rolls), list(speeds), cache) for m in machines]
+    from synth.family.spec import machine_parameters
+
+    out: list[GridBuild | None] = [None] * len(machines)
+    if cache:                                          # cached grids: read here, no pool
+        for i, m in enumerate(machines):
+            start = time.perf_counter()
+            found = lookup_grid(machine_parameters(family, m), rolls, speeds)
+            if found is not None:
+                out[i] = GridBuild(m.name, found[0], found[1], time.perf_counter() - start, True)
+    missing = [i for i, b in enumerate(out) if b is None]
+    tasks = [(family, machines[i], list(rolls), list(speeds), cache) for i in missing]
     if workers <= 1 or len(tasks) <= 1:
-        return [_machine_task(t) for t in tasks]
-    from synth.plant.kinematics import generated_module
-    generated_module()
-    with ProcessPoolExecutor(max_workers=int(workers)) as pool:
-        return list(pool.map(_machine_task, tasks))
+        built = [_machine_task(t) for t in tasks]
+    else:
+        from synth.plant.kinematics import generated_module
+        generated_module()
+        with ProcessPoolExecutor(max_workers=int(workers), mp_context=pool_context()) as pool:
+            built = list(pool.map(_machine_task, tasks))
+    for i, b in zip(missing, built):
+        out[i] = b
+    return out
 
 
 def stack_grids(grids: Sequence[ModelGrid]) -> ModelGrid:

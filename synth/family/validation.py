@@ -18,7 +18,7 @@ import os
 import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
-from typing import Any, Mapping, Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -131,7 +131,8 @@ def validate(family: Family, designs: Sequence[Design], n: int = 100, seed: int 
     if engine == "serial" or workers <= 1 and engine == "local":
         rows = [evaluate_machine(t) for t in tasks]
     elif engine == "local":
-        with ProcessPoolExecutor(max_workers=int(workers)) as pool:
+        from synth.family.grids import pool_context
+        with ProcessPoolExecutor(max_workers=int(workers), mp_context=pool_context()) as pool:
             rows = list(pool.map(evaluate_machine, tasks))
     else:
         rows = _dask(tasks, workers, scheduler)

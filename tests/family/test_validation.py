@@ -43,3 +43,11 @@ def test_validation_refuses_a_design_variant_and_an_unknown_engine(family):
         validate(family, DESIGNS, machines=design_variants(family)[1:2], engine="serial", **AXES)
     with pytest.raises(ParameterError, match="engine"):
         validate(family, DESIGNS, machines=sample(family, 1), engine="cluster", **AXES)
+
+
+@pytest.mark.slow
+def test_dask_gives_the_serial_answer(family):
+    pytest.importorskip("distributed")
+    a = validate(family, DESIGNS, n=2, seed=5, engine="serial", **AXES)
+    b = validate(family, DESIGNS, n=2, seed=5, engine="dask", workers=2, **AXES)
+    assert np.array_equal(a.J, b.J) and np.array_equal(a.stable, b.stable)

@@ -22,7 +22,7 @@ import numpy as np  # noqa: E402
 from synth.design.sqp import optimize_network  # noqa: E402
 from synth.errors import SynthError  # noqa: E402
 from synth.paper.context import PaperContext, json_safe  # noqa: E402
-from synth.paper.tables import Table, fmt  # noqa: E402
+from synth.paper.tables import Table  # noqa: E402
 
 TITLE = "Robust designs: one network for a family of machines"
 
