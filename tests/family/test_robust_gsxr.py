@@ -1,6 +1,5 @@
 """The default GSX-R1000 family end to end (slow: 8 cold grid builds without a cache)."""
 
-import numpy as np
 import pytest
 
 from synth.design.criteria import stability
