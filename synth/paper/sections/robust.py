@@ -86,13 +86,21 @@ def run(ctx: PaperContext) -> str:
     parts = [f"Family `{family.name}` ({len(family.parameters)} ranges, "
              f"{len(fam.machines)} design variants at level {family.design_level:g} of the "
              f"ranges, {len(fam)} models; grids built or read in {build_s:.0f} s).\n"]
+    failed = [f"{r[0]} (best admissible on {r[5]})" for r in rows
+              if not numbers["networks"][r[0]]["robust"]["stable"]]
+    note = ("Worst J_f over the 9 variants, shown only where the design is admissible on all "
+            "of them.")
+    if failed:
+        note += (" The robust SQP found no design admissible on every variant for "
+                 f"{', '.join(failed)}: the least inadmissible outcome is shown (at this "
+                 f"mode's settings: {ctx.settings.sqp_random_starts} random starts, "
+                 f"{ctx.settings.sqp_max_iter} iterations).")
     parts.append(ctx.table(Table(
         "robust_variants", "Nominal-optimal against robust-optimal J_f on the design variants",
         ["network", "nominal-opt J_f (nominal machine)", "robust-opt J_f (nominal machine)",
          "nominal-opt admissible on", "nominal-opt worst J_f", "robust-opt admissible on",
          "robust-opt worst J_f", "robust worst variant"], rows,
-        note="Worst J_f over the 9 variants, shown only where the design is admissible on "
-             "all of them."), "robust"))
+        note=note), "robust"))
     if designs:
         val = validate(family, designs, n=n_machines, seed=SEED, workers=ctx.settings.search_jobs)
         stats = val.statistics()
@@ -104,12 +112,21 @@ def run(ctx: PaperContext) -> str:
             f"Out-of-sample J_f on {n_machines} random machines of the family (seed {SEED})",
             ["design", "stabilised (%)", "J_f median", "J_f 90th percentile", "J_f worst"], orows,
             note=f"Machines drawn from every range independently (none a design variant); "
-                 f"{val.wall_s:.0f} s on {val.workers} processes, "
-                 f"{np.mean(val.seconds):.1f} s per machine (grid build included). J_f over "
-                 "all machines, stabilised or not."), "robust"))
+                 f"{val.wall_s:.0f} s on {val.workers} processes; per machine "
+                 f"{_per_machine(val)}. J_f over all machines, stabilised or not."), "robust"))
         parts.append(_figure(ctx, val, designs))
     ctx.results["robust"] = numbers
     return "\n".join(parts)
+
+
+def _per_machine(val) -> str:
+    cold, warm = val.seconds[~val.cached], val.seconds[val.cached]
+    parts = []
+    if cold.size:
+        parts.append(f"{np.mean(cold):.1f} s with its grid built ({cold.size} machines)")
+    if warm.size:
+        parts.append(f"{np.mean(warm):.1f} s with its grid read from the cache ({warm.size})")
+    return ", ".join(parts)
 
 
 def _figure(ctx: PaperContext, val, designs) -> str:
