@@ -134,11 +134,11 @@ def _figure(ctx: PaperContext, val, designs) -> str:
     for j, d in enumerate(designs):
         y = val.J[:, j]
         colour = "tab:blue" if d.name.endswith("nominal") else "tab:red"
-        ax.scatter(np.full(y.size, j) + np.linspace(-0.15, 0.15, y.size), y, s=12, c=colour,
-                   marker="o", alpha=0.8)
+        x = np.full(y.size, j) + np.linspace(-0.15, 0.15, y.size)
+        ax.scatter(x, y, s=12, c=colour, marker="o", alpha=0.8)
         bad = ~val.stable[:, j]
         if bad.any():
-            ax.scatter(np.full(bad.sum(), j), y[bad], s=40, facecolors="none", edgecolors="k")
+            ax.scatter(x[bad], y[bad], s=40, facecolors="none", edgecolors="k")
     ax.set_yscale("log")
     ax.set_xticks(range(len(designs)))
     ax.set_xticklabels([d.name for d in designs], rotation=60, ha="right", fontsize=7)
