@@ -112,13 +112,15 @@ def run(quick: bool) -> list[dict]:
     rows.append(row("family: robust SQP of SC-2 on J_f over 9 variants (5040 models), hand "
                     "start", sqp["seconds"], 0.0, 1, "≤ 60 s", sqp["seconds"] <= 60,
                     J=sqp["J"], inadmissible=sqp["inadmissible"], worst_variant=sqp["worst_variant"]))
-    rows.append(row("family: peak memory of the 5040-model problem with robust SQP (MiB)",
+    rows.append(row("family: peak memory of the 5040-model problem with robust SQP, in MiB (not s)",
                     sqp["peak_mib"], 0.0, 1, "< 2 GiB", sqp["peak_mib"] < 2048))
     try:
         cvx = _child("convex")
         rows.append(row("family: convex SC-5 on J_f over 9 variants (5040 models)",
                         cvx["seconds"], 0.0, 1, "≤ 90 s", cvx["seconds"] <= 90, J=cvx["J"],
                         peak_mib=cvx["peak_mib"]))
+        rows.append(row("family: peak memory of the 5040-model problem with convex SC-5, in "
+                        "MiB (not s)", cvx["peak_mib"], 0.0, 1, "< 2 GiB", cvx["peak_mib"] < 2048))
     except subprocess.CalledProcessError as exc:
         tail = (exc.stderr or "").strip().splitlines()[-1:] or ["?"]
         rows.append(row("family: convex SC-5 on J_f over 9 variants (5040 models)",

@@ -20,6 +20,7 @@ import json
 import os
 import time
 from concurrent.futures import ProcessPoolExecutor
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
@@ -65,6 +66,35 @@ def pool_context():
     if "forkserver" in multiprocessing.get_all_start_methods():
         return multiprocessing.get_context("forkserver")
     return multiprocessing.get_context("spawn")
+
+
+@contextmanager
+def pinned_env():
+    """Set, while the block runs, the search workers' environment: BLAS pinned to one
+    thread (``synth.search.engines.SINGLE_THREAD_ENV``) and this package first on the
+    path.  Fork servers, spawned children and Dask nannies copy it when they start."""
+    from synth.search.engines import SINGLE_THREAD_ENV, worker_path_env
+
+    env = SINGLE_THREAD_ENV | worker_path_env()
+    saved = {k: os.environ.get(k) for k in env}
+    os.environ.update(env)
+    try:
+        yield
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+@contextmanager
+def worker_pool(workers: int):
+    """A process pool of ``workers`` single-threaded workers (:func:`pinned_env`) on
+    :func:`pool_context`."""
+    with pinned_env():
+        with ProcessPoolExecutor(max_workers=int(workers), mp_context=pool_context()) as pool:
+            yield pool
 
 
 def lookup_grid(params, rolls: Sequence[float] = PAPER_ROLLS_DEG,
@@ -113,7 +143,7 @@ def cached_grid(params, rolls: Sequence[float] = PAPER_ROLLS_DEG,
     if workers == 1:
         parts = [_build_chunk((params, rolls, speeds))]
     else:
-        with ProcessPoolExecutor(max_workers=workers, mp_context=pool_context()) as pool:
+        with worker_pool(workers) as pool:
             parts = list(pool.map(_build_chunk, [(params, rolls, c) for c in chunks]))
     by_point, unreachable = {}, []
     for grid, unr in parts:
@@ -176,7 +206,7 @@ def build_grids(family, machines, rolls: Sequence[float] = PAPER_ROLLS_DEG,
     else:
         from synth.plant.kinematics import generated_module
         generated_module()
-        with ProcessPoolExecutor(max_workers=int(workers), mp_context=pool_context()) as pool:
+        with worker_pool(workers) as pool:
             built = list(pool.map(_machine_task, tasks))
     for i, b in zip(missing, built):
         out[i] = b

@@ -4,7 +4,7 @@
 builds each machine's 560-trim grid (cached, :func:`synth.family.grids.cached_grid`) and
 judges every design on it: the stability rule over all trims and the criterion (J_f or
 J_t).  Machines are independent tasks, run on the local process pool (``engine="local"``,
-``workers`` processes), on Dask (``engine="dask"``: a ``distributed.LocalCluster`` of
+``workers`` single-threaded processes, BLAS pinned as the search's workers), on Dask (``engine="dask"``: a ``distributed.LocalCluster`` of
 ``workers`` single-threaded processes, or ``scheduler`` = an address), or in this
 process (``engine="serial"``).  Each task records its wall time (grid build included).
 
@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any, Sequence
 
@@ -128,11 +127,11 @@ def validate(family: Family, designs: Sequence[Design], n: int = 100, seed: int 
     from synth.plant.kinematics import generated_module
     generated_module()                                   # derive once, before any worker
     start = time.perf_counter()
-    if engine == "serial" or workers <= 1 and engine == "local":
+    if engine == "serial":
         rows = [evaluate_machine(t) for t in tasks]
-    elif engine == "local":
-        from synth.family.grids import pool_context
-        with ProcessPoolExecutor(max_workers=int(workers), mp_context=pool_context()) as pool:
+    elif engine == "local":                 # a pool also for 1 worker: the same workers
+        from synth.family.grids import worker_pool
+        with worker_pool(max(1, int(workers))) as pool:
             rows = list(pool.map(evaluate_machine, tasks))
     else:
         rows = _dask(tasks, workers, scheduler)
@@ -150,11 +149,13 @@ def _dask(tasks, workers: int, scheduler: str | None):
         from distributed import Client, LocalCluster
     except ImportError as exc:
         raise ParameterError("engine 'dask' needs dask[distributed] installed") from exc
+    from synth.family.grids import pinned_env
     if scheduler:
         client, cluster = Client(scheduler), None
     else:
-        cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True,
-                               dashboard_address=None)
+        with pinned_env():
+            cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True,
+                                   dashboard_address=None)
         client = Client(cluster)
     try:
         futures = client.map(evaluate_machine, tasks, pure=False)
