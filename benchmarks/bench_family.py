@@ -93,6 +93,8 @@ def _validation_rows(quick: bool) -> list[dict]:
                     os.environ["SYNTH_CACHE_DIR"] = old
         times[workers] = res.wall_s
         per_machine[workers] = float(res.seconds.mean())
+    from benchmarks.bench_search import parallel_ceiling
+    ceiling = parallel_ceiling()["ceiling"]            # the machine's own 2-process ceiling
     speedup = times[1] / times[2]
     projected = per_machine[2] * 100 / 2
     return [
@@ -102,7 +104,8 @@ def _validation_rows(quick: bool) -> list[dict]:
         row(f"family: out-of-sample validation speed-up, 2 workers vs 1 ({n} machines)",
             times[2], 0.0, 1, "≥ 1.8×", speedup >= 1.8, baseline_median_s=times[1],
             seconds_per_machine=per_machine[2],
-            projected_100_machines_2_workers_s=projected),
+            projected_100_machines_2_workers_s=projected, machine_parallel_ceiling=ceiling,
+            load_1min=os.getloadavg()[0]),
     ]
 
 
