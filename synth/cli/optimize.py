@@ -87,7 +87,11 @@ def _with_family(result: dict, family, network, criterion: str, json_out: bool):
                                       grid_build_s=round(family.build_seconds, 3)))
     if json_out:
         return result
-    lines = [summary_text(result),
+    head = summary_text(result).splitlines()
+    if result.get("method") == "convex":        # its starts are convex runs, not SQP starts
+        head = [line for line in head if " start(s), " not in line]
+        head.append(f"  convex method, {result.get('time_s', float('nan')):.1f} s (details: --json)")
+    lines = ["\n".join(head),
              f"  over the family: {len(family.machines)} machines x trims = {report['models']} "
              f"models; worst variant {report['worst_variant']}"]
     for row in report["variants"]:
