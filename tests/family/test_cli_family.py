@@ -61,3 +61,13 @@ def test_plant_family_writes_a_union_that_plant_reads(capsys, monkeypatch, tmp_p
                        "--plant", str(out_path), "--json")
     direct = synthetic_family().report({"c": 6.944}, "SC-1", "Jf")
     assert code == 0 and json.loads(out)["J"] == pytest.approx(direct["J"], rel=1e-12)
+
+
+def test_convex_over_a_family_reports_every_variant(capsys, monkeypatch):
+    import synth.family.problem as fp
+    monkeypatch.setattr(fp, "load_plant_family", lambda path, workers=2: synthetic_family())
+    code, out, _ = run(capsys, "optimize", "SC-2", "--method", "convex", "--plant-family", "x",
+                       "--sqp-start", "none", "--json")
+    data = json.loads(out)
+    assert code == 0 and data["method"] == "convex" and data["family"]["inadmissible"] == []
+    assert data["J"] == pytest.approx(data["family"]["J"], rel=1e-9)
