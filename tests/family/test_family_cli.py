@@ -6,7 +6,7 @@ import pytest
 
 from synth.cli import main
 
-from conftest import synthetic_family
+from family_fixtures import synthetic_family
 
 
 def run(capsys, *argv):
