@@ -5,10 +5,12 @@ from __future__ import annotations
 import argparse
 
 from synth.cli import add_json_flag
-from synth.cli._options import add_plant_argument
+from synth.cli._options import add_plant_argument, add_plant_family_argument
 from synth.design.criteria import CRITERIA, GAMMA, ROADS, evaluate_admittance, normalize_criterion
 from synth.design.parameterisation import admittance_of
 from synth.design.plant_source import load_plant
+from synth.errors import ParameterError
+from synth.family.problem import load_plant_family
 from synth.networks import parse_values
 
 EXAMPLES = """\
@@ -43,6 +45,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--road", default="wheelbase", choices=ROADS,
                         help="road input: both wheels with wheelbase delay, or front only")
     add_plant_argument(parser)
+    add_plant_family_argument(parser)
     add_json_flag(parser)
     parser.set_defaults(handler=evaluate_command, text=evaluation_text)
 
@@ -51,6 +54,14 @@ def evaluate_command(args: argparse.Namespace) -> dict:
     normalize_criterion(args.criterion)          # fail before the plant is loaded
     params = parse_values(args.params)
     num, den, response = admittance_of(args.network, params)
+    if getattr(args, "plant_family", None) is not None:
+        if args.plant is not None:
+            raise ParameterError("give --plant or --plant-family, not both")
+        family = load_plant_family(args.plant_family)
+        family.problem = family.problem.with_settings(gamma=args.gamma, road=args.road)
+        out = family.report_admittance(num, den, normalize_criterion(args.criterion))
+        out.update(network=args.network, params=params)
+        return out
     grid, fr = load_plant(args.plant)
     res = evaluate_admittance(num, den, response(fr.omega), grid, fr, args.criterion,
                               args.gamma, args.road)
@@ -74,5 +85,9 @@ def evaluation_text(out: dict, args: argparse.Namespace) -> str:
         lines.append(f"  binding clause ({stability['clause']}): margin "
                      f"{stability['margin']:.4g} 1/s at roll {stability['trim']['roll_deg']} deg, "
                      f"{stability['trim']['speed']} m/s")
+    if "worst_variant" in out:
+        lines.append(f"  over {len(out['variants'])} machines ({out['models']} models): worst "
+                     f"{out['worst_variant']}; inadmissible on "
+                     f"{', '.join(out['inadmissible']) or 'none'}")
     lines.append("  (details: --json)")
     return "\n".join(lines)

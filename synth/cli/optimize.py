@@ -5,11 +5,12 @@ from __future__ import annotations
 import argparse
 
 from synth.cli import add_json_flag
-from synth.cli._options import add_plant_argument
+from synth.cli._options import add_plant_argument, add_plant_family_argument
 from synth.design.criteria import GAMMA, ROADS, normalize_criterion
 from synth.design.plant_source import load_plant
 from synth.design.sqp import optimize_network
 from synth.design.tables import format_markdown, study_tables
+from synth.family.problem import load_plant_family
 from synth.errors import ParameterError
 from synth.networks import parse_values
 
@@ -19,6 +20,7 @@ examples:
   synth optimize SC-4 --criterion Jt --start c1=10,c2=3.33,k=416.67,b=0.667 --random 2
   synth optimize "p(c1,s(k,c2))" --criterion Jt --plant synthetic:small
   synth optimize --table --plant synthetic        # Tables 3 and 4 for SC-1..SC-5
+  synth optimize SC-2 --criterion Jf --plant-family default   # robust: 9 machines x 560 trims
 
 NETWORK is SC-1..SC-5 or a network string (s = series, p = parallel; k spring N·m/rad,
 c damper N·m·s/rad, b inerter kg·m²).  SQP starts from the hand design (the study's,
@@ -61,11 +63,36 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--table", action="store_true",
                         help="optimise SC-1..SC-5 on Jt and Jf: the study's Tables 3 and 4")
     add_plant_argument(parser)
+    add_plant_family_argument(parser)
+    parser.add_argument("--family-jobs", type=int, default=2, metavar="N",
+                        help="--plant-family: processes building the variants' grids (default 2)")
     add_json_flag(parser)
     parser.set_defaults(handler=optimize_command, text=optimization_text)
 
 
+def _family(args: argparse.Namespace):
+    """The family problem of --plant-family (None without it)."""
+    if getattr(args, "plant_family", None) is None:
+        return None
+    if args.plant is not None:
+        raise ParameterError("give --plant or --plant-family, not both (a family names its "
+                             "own parameter set)")
+    if args.table:
+        raise ParameterError("--table is the study's tables on one plant; drop --plant-family")
+    return load_plant_family(args.plant_family, workers=args.family_jobs)
+
+
+def _with_family(result: dict, family, network, criterion: str) -> dict:
+    """``result`` with the design's report on every machine of the family."""
+    adm = result.get("admittance")
+    report = (family.report_admittance(adm["num"], adm["den"], criterion) if adm else
+              family.report(result["params"], network if network else result["network"], criterion))
+    return dict(result, family=dict(report, name=family.family.name if family.family else None,
+                                    grid_build_s=round(family.build_seconds, 3)))
+
+
 def optimize_command(args: argparse.Namespace):
+    family = _family(args)
     if args.table:
         grid, fr = load_plant(args.plant)
         rows = study_tables(grid, fr, n_random=args.random, seed=args.seed,
@@ -75,18 +102,41 @@ def optimize_command(args: argparse.Namespace):
         raise ParameterError("give a NETWORK (e.g. SC-2) or --table")
     criterion = normalize_criterion(args.criterion)
     if args.method == "convex":
-        return _convex(args, criterion)
+        out = _convex(args, criterion, family)
+        if family is None or args.order is not None:
+            return out
+        return _with_family(out, family, args.network, criterion)
     starts = [parse_values(s) for s in args.start] if args.start else None
-    grid, fr = load_plant(args.plant)
+    grid, fr = (family.problem, None) if family is not None else load_plant(args.plant)
     result = optimize_network(args.network, grid, fr, criterion, starts=starts,
                               n_random=args.random, seed=args.seed, max_iter=args.max_iter,
                               gamma=args.gamma, road=args.road)
+    if family is not None:
+        return _with_family(result.to_dict(), family, args.network, criterion)
     return result.to_dict()
 
 
 def optimization_text(result: dict, args: argparse.Namespace) -> str:
-    """Tables 3 and 4 as Markdown (``--table``), else a summary of the optimisation."""
-    return format_markdown(result["rows"]) if "rows" in result else summary_text(result)
+    """Tables 3 and 4 as Markdown (``--table``), else a summary of the optimisation (and,
+    with ``--plant-family``, the design on every machine of the family)."""
+    if "rows" in result:
+        return format_markdown(result["rows"])
+    text = summary_text(result)
+    report = result.get("family")
+    if report is None:
+        return text
+    head = text.splitlines()
+    if result.get("method") == "convex":        # its starts are convex runs, not SQP starts
+        head = [line for line in head if " start(s), " not in line]
+        head.append(f"  convex method, {result.get('time_s', float('nan')):.1f} s (details: --json)")
+    lines = ["\n".join(head),
+             f"  over the family: {len(report['variants'])} machines x trims = "
+             f"{report['models']} models; worst variant {report['worst_variant']}"]
+    for row in report["variants"]:
+        j = "undefined" if row["J"] is None else f"{row['J']:.6g}"
+        lines.append(f"    {row['variant']:<12} {result.get('criterion', '')} = {j:<10} "
+                     f"{'admissible' if row['stable'] else 'NOT admissible'}")
+    return "\n".join(lines)
 
 
 def summary_text(result: dict) -> str:
@@ -113,12 +163,12 @@ def summary_text(result: dict) -> str:
     return "\n".join(lines)
 
 
-def _convex(args: argparse.Namespace, criterion: str):
+def _convex(args: argparse.Namespace, criterion: str, family=None):
     """Dispatch to the convex design (synth.design.convex.optimize_convex, J_f only)."""
     from synth.design.convex import optimize_convex      # cvxpy: loaded for this method only
     if args.start:
         raise ParameterError("--start is an SQP option; the convex method takes its own starts")
-    grid, fr = load_plant(args.plant)
+    grid, fr = (family.problem, None) if family is not None else load_plant(args.plant)
     network = args.network if args.order is None else None
     result = optimize_convex(network, grid, fr, criterion, order=args.order,
                              gamma=args.gamma, road=args.road,

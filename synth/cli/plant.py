@@ -17,6 +17,8 @@ from synth.plant import Plant, load_parameters, build_grid
 from synth.plant.engine import _grid_paths
 from synth.plant.export import export_grid
 from synth.plant.whipple import benchmark_report
+from synth.family.problem import load_plant_family, save_union
+from synth.family.spec import resolve_parameter_file
 
 EXAMPLES = """\
 examples:
@@ -25,6 +27,8 @@ examples:
   synth plant modes --params sl2001 --roll 15 --speed 30 --network c --params-of-network c=6.944
   synth plant build --params sl2001 --grid paper
   synth plant export --params sl2001 -o plant.npz
+  synth plant export --params gsxr1000 -o gsxr.npz && synth optimize SC-2 --plant gsxr.npz
+  synth plant family -o union.npz && synth search --plant union.npz --max-elements 3 --store s.sqlite
   synth plant whipple --speeds 0,0.5,1,1.5,2,2.5,3,3.5,4,4.5,5,5.5,6,6.5,7,7.5,8,8.5,9,9.5,10 --json
 
 Conventions: SAE axes (x forward, y right, z down); roll and steer positive to the right;
@@ -36,8 +40,8 @@ the sl2001 layout.  The steering damper is not part of the plant.
 
 def _common(parser: argparse.ArgumentParser, trim_point: bool = True) -> None:
     parser.add_argument("--params", default="sl2001", metavar="NAME",
-                        help="parameter set: gsxr1000 (the shipped machine), sl2001, a name in "
-                             "synth/data or a JSON path (default sl2001)")
+                        help="parameter set: gsxr1000 (the shipped calibrated machine), gsxr1000_v1, "
+                             "sl2001, a name in synth/data or a JSON path (default sl2001)")
     parser.add_argument("--tyre", default="mfmc", choices=("mfmc", "linear"),
                         help="tyre model (default mfmc, the study's motorcycle Magic Formula)")
     if trim_point:
@@ -114,6 +118,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     export.add_argument("--workers", type=int, default=None)
     export.set_defaults(handler=export_command)
 
+    family = sub.add_parser("family", help="a machine family's variants x trims as one grid .npz",
+                            epilog=EXAMPLES, formatter_class=fmt,
+                            description="Build (or read from the cache) the grids of a machine "
+                                        "family's design variants and write their union as a "
+                                        "ModelGrid .npz (+ .fr.npz): --plant PATH then designs "
+                                        "over the family in every command (search, bound).")
+    family.add_argument("family", nargs="?", default="default",
+                        help="family file (TOML/JSON; default: synth/data/family_gsxr1000.toml)")
+    family.add_argument("-o", "--output", required=True, help="output .npz path")
+    family.add_argument("--jobs", type=int, default=2, help="processes building grids (2)")
+    add_json_flag(family)
+    family.set_defaults(handler=family_command)
+
     whipple = sub.add_parser("whipple", help="benchmark bicycle eigenvalues (Whipple limit)",
                              epilog=EXAMPLES, formatter_class=fmt,
                              description="Straight-running eigenvalues of the benchmark bicycle "
@@ -125,16 +142,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     whipple.set_defaults(handler=whipple_command)
 
 
-#: ``--params`` names of the shipped calibrated machine and the file that holds it.
-SHIPPED_MACHINE = {"gsxr1000": "gsxr1000_params"}
-
-
 def _parameters(args):
-    """The parameter set ``--params`` names (``gsxr1000``: the shipped calibrated machine)."""
+    """The parameter set ``--params`` names: a name (gsxr1000 = the shipped calibrated
+    machine) or a JSON path (:func:`synth.family.spec.resolve_parameter_file`), with the
+    chosen tyre model."""
     if Path(args.params).name == "gsxr1000.json":
         raise ParameterError("gsxr1000.json holds the machine's published facts, not a parameter "
                              "set; the shipped machine is '--params gsxr1000'")
-    return load_parameters(SHIPPED_MACHINE.get(args.params, args.params), tyre=args.tyre)
+    if args.params in ("whipple", "whipple_benchmark"):
+        return load_parameters(args.params)
+    return load_parameters(str(resolve_parameter_file(args.params)), tyre=args.tyre)
 
 
 def _plant(args):
@@ -202,6 +219,15 @@ def export_command(args) -> dict:
     rolls, speeds = _grid_axes(args)
     grid, _ = build_grid(params, rolls, speeds, workers=args.workers)
     return export_grid(grid, args.output)
+
+
+def family_command(args) -> dict:
+    writable_file(args.output, "-o/--output")
+    start = time.perf_counter()
+    fam = load_plant_family(args.family, workers=args.jobs)
+    out = save_union(fam, args.output)
+    out["seconds"] = round(time.perf_counter() - start, 3)
+    return out
 
 
 def whipple_command(args) -> dict:
