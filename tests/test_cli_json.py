@@ -43,6 +43,9 @@ def _runs(tmp):
         (("plant", "export"), ["plant", "export", "--params", "sl2001", "--rolls", "0",
                                "--speeds", "20", "-o", f"{tmp}/p.npz"], True),
         (("plant", "whipple"), ["plant", "whipple", "--speeds", "0,5"], True),
+        # the family's grids are replaced by the synthetic family's (see the test below)
+        (("plant", "family"), ["plant", "family", "-o", f"{tmp}/union.npz", "--jobs", "1"],
+         False),
         (("plant", "calibrate"), ["plant", "calibrate", "--report", "--no-sensitivities",
                                   "--output", f"{tmp}/cal"], True),
         (("plant", "plot"), ["plant", "plot", "damper", "--output", f"{tmp}/plots"], True),
@@ -101,7 +104,21 @@ def _argv(argv, tmp_path):
 
 
 @pytest.mark.parametrize("path,argv", FAST, ids=[" ".join(p) for p, _ in FAST])
-def test_json_and_text(capsys, tmp_path, path, argv):
+def test_json_and_text(capsys, tmp_path, path, argv, monkeypatch):
+    if path == ("plant", "family"):
+        # building the shipped family's 9 × 560-trim grids takes minutes: the command's
+        # output is what is tested, on the 4-variant synthetic family
+        import importlib.util
+        from pathlib import Path
+
+        import synth.family.problem as families
+
+        where = Path(__file__).parent / "family" / "family_fixtures.py"
+        spec = importlib.util.spec_from_file_location("family_fixtures", where)
+        fixtures = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(fixtures)
+        monkeypatch.setattr(families, "load_plant_family",
+                            lambda path, workers=2: fixtures.synthetic_family())
     _check(capsys, tmp_path, path, _argv(argv, tmp_path))
 
 

@@ -234,9 +234,13 @@ LAYERS = {
                       "topologies"},
     "synth.search": {"synth", "synth.errors", "synth.lti", "synth.networks", "synth.netlist",
                      "synth.draw", "synth.design", "synth.enumeration", "topologies"},
+    # machine families: parameter sets → variants' grids → one design problem on their union
+    "synth.family": {"synth.errors", "synth.lti", "synth.poly", "synth.pr", "synth.networks",
+                     "synth.plant", "synth.calibration", "synth.design", "synth.search"},
     "synth.paper": {"synth.errors", "synth.lti", "synth.poly", "synth.pr", "synth.networks",
                     "synth.netlist", "synth.draw", "synth.plant", "synth.calibration",
-                    "synth.design", "synth.realize", "synth.search", "topologies"},
+                    "synth.design", "synth.realize", "synth.search", "synth.family",
+                    "topologies"},
     "synth.cli": None,                                  # the top: may import every layer
     "synth": {"synth.cli"},                             # synth/__main__.py
 }
@@ -248,6 +252,8 @@ LAYER_EXCEPTIONS = {
     ("synth.calibration.__main__", "synth.cli.plant_calibration"),
     # ``--plant synthetic``: the design's plant loader builds the synthetic test plant
     ("synth.design.plant_source", "synth.plant.synthetic"),
+    # ``--plant NAME``/``--plant FILE.json``: the loader builds a parameter set's grid
+    ("synth.design.plant_source", "synth.plant"),
 }
 
 

@@ -10,7 +10,7 @@ from synth.design.criteria import CRITERIA, GAMMA, ROADS, evaluate_admittance, n
 from synth.design.parameterisation import admittance_of
 from synth.design.plant_source import load_plant
 from synth.errors import ParameterError
-from synth.family.problem import load_plant_family
+from synth.family import problem as families
 from synth.networks import parse_values
 
 EXAMPLES = """\
@@ -57,7 +57,7 @@ def evaluate_command(args: argparse.Namespace) -> dict:
     if getattr(args, "plant_family", None) is not None:
         if args.plant is not None:
             raise ParameterError("give --plant or --plant-family, not both")
-        family = load_plant_family(args.plant_family)
+        family = families.load_plant_family(args.plant_family)
         family.problem = family.problem.with_settings(gamma=args.gamma, road=args.road)
         out = family.report_admittance(num, den, normalize_criterion(args.criterion))
         out.update(network=args.network, params=params)

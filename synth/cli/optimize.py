@@ -10,7 +10,7 @@ from synth.design.criteria import GAMMA, ROADS, normalize_criterion
 from synth.design.plant_source import load_plant
 from synth.design.sqp import optimize_network
 from synth.design.tables import format_markdown, study_tables
-from synth.family.problem import load_plant_family
+from synth.family import problem as families
 from synth.errors import ParameterError
 from synth.networks import parse_values
 
@@ -79,7 +79,7 @@ def _family(args: argparse.Namespace):
                              "own parameter set)")
     if args.table:
         raise ParameterError("--table is the study's tables on one plant; drop --plant-family")
-    return load_plant_family(args.plant_family, workers=args.family_jobs)
+    return families.load_plant_family(args.plant_family, workers=args.family_jobs)
 
 
 def _with_family(result: dict, family, network, criterion: str) -> dict:

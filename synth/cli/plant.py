@@ -17,7 +17,7 @@ from synth.plant import Plant, load_parameters, build_grid
 from synth.plant.engine import _grid_paths
 from synth.plant.export import export_grid
 from synth.plant.whipple import benchmark_report
-from synth.family.problem import load_plant_family, save_union
+from synth.family import problem as families
 from synth.family.spec import resolve_parameter_file
 
 EXAMPLES = """\
@@ -224,8 +224,8 @@ def export_command(args) -> dict:
 def family_command(args) -> dict:
     writable_file(args.output, "-o/--output")
     start = time.perf_counter()
-    fam = load_plant_family(args.family, workers=args.jobs)
-    out = save_union(fam, args.output)
+    fam = families.load_plant_family(args.family, workers=args.jobs)
+    out = families.save_union(fam, args.output)
     out["seconds"] = round(time.perf_counter() - start, 3)
     return out
 

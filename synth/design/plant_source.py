@@ -33,6 +33,10 @@ from synth.design.cache import frequency_responses
 from synth.design.criteria import check_compatible
 from synth.errors import SynthError
 from synth.lti import PAPER_ROLLS_DEG, PAPER_SPEEDS, FrequencyResponseSet, ModelGrid
+# the design commands' plant loader builds machines by request (a parameter set, or the
+# synthetic test plant): the one place the design layer reaches the plant engine
+from synth.plant import build_grid, grid_version, load_parameters, resolve_parameter_file
+from synth.plant.synthetic import synthetic_grid
 
 DEFAULT_PLANT = Path(__file__).resolve().parent.parent / "data" / "plant_gsxr1000.npz"
 
@@ -64,7 +68,6 @@ def load_plant(spec: str | None) -> tuple[ModelGrid, FrequencyResponseSet]:
         grid = load_default_plant()
         return grid, _responses_for(grid, DEFAULT_PLANT)
     if spec in ("synthetic", "synthetic:small"):
-        from synth.plant.synthetic import synthetic_grid  # the test fixture, by request only
         grid = synthetic_grid() if spec.endswith("small") else synthetic_grid(PAPER_ROLLS_DEG,
                                                                               PAPER_SPEEDS)
         return grid, frequency_responses(grid)
@@ -81,9 +84,6 @@ def load_plant(spec: str | None) -> tuple[ModelGrid, FrequencyResponseSet]:
 
 def _parameter_plant(spec: str) -> tuple[ModelGrid, FrequencyResponseSet]:
     """The grid Ω of a parameter-set name or JSON file, built and cached by the engine."""
-    from synth.family.spec import resolve_parameter_file
-    from synth.plant import build_grid, load_parameters
-
     try:
         path = resolve_parameter_file(spec)
     except SynthError as exc:
@@ -92,7 +92,6 @@ def _parameter_plant(spec: str) -> tuple[ModelGrid, FrequencyResponseSet]:
             f"file, a parameter-set name nor a parameter .json file ({exc})") from None
     params = load_parameters(str(path))
     if DEFAULT_PLANT.exists():                      # the shipped grid of the same machine
-        from synth.family.grids import grid_version
         shipped = _load_grid(DEFAULT_PLANT)
         if shipped.version == grid_version(params):
             return shipped, _responses_for(shipped, DEFAULT_PLANT)

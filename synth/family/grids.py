@@ -17,6 +17,7 @@ task) and records the time of each build.
 from __future__ import annotations
 
 import json
+import multiprocessing
 import os
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -29,6 +30,11 @@ import numpy as np
 
 from synth.errors import ParameterError
 from synth.lti import PAPER_ROLLS_DEG, PAPER_SPEEDS, FrequencyResponseSet, ModelGrid, version_key
+from synth.calibration.artefact import build_points
+from synth.family.spec import machine_parameters
+from synth.plant import grid_version
+from synth.plant.kinematics import cache_dir, generated_module
+from synth.search.engines import SINGLE_THREAD_ENV, worker_path_env
 
 __all__ = ["grid_version", "cached_grid", "build_grids", "GridBuild", "stack_grids",
            "stack_responses", "cache_folder"]
@@ -37,14 +43,7 @@ SHIPPED = Path(__file__).resolve().parent.parent / "data" / "plant_gsxr1000.npz"
 
 
 def cache_folder() -> Path:
-    from synth.plant.kinematics import cache_dir
     return cache_dir() / "family-grids"
-
-
-def grid_version(params) -> str:
-    """The plant engine's version key of a parameter set (model code + every parameter)."""
-    from synth.plant import MODEL_VERSION
-    return version_key(MODEL_VERSION, params.as_dict())
 
 
 def _axes_key(rolls, speeds) -> str:
@@ -52,7 +51,6 @@ def _axes_key(rolls, speeds) -> str:
 
 
 def _build_chunk(args):
-    from synth.calibration.artefact import build_points
     params, rolls, speeds = args
     grid, _, unreachable = build_points(params, rolls, speeds)
     return grid, unreachable
@@ -62,7 +60,6 @@ def pool_context():
     """A fork server (spawn where there is none) for this module's process pools: forking
     a process that already runs threads (BLAS, pool feeders) can deadlock its children
     (observed: both workers of a validation pool blocked on a futex)."""
-    import multiprocessing
     if "forkserver" in multiprocessing.get_all_start_methods():
         return multiprocessing.get_context("forkserver")
     return multiprocessing.get_context("spawn")
@@ -73,7 +70,6 @@ def pinned_env():
     """Set, while the block runs, the search workers' environment: BLAS pinned to one
     thread (``synth.search.engines.SINGLE_THREAD_ENV``) and this package first on the
     path.  Fork servers, spawned children and Dask nannies copy it when they start."""
-    from synth.search.engines import SINGLE_THREAD_ENV, worker_path_env
 
     env = SINGLE_THREAD_ENV | worker_path_env()
     saved = {k: os.environ.get(k) for k in env}
@@ -136,7 +132,6 @@ def cached_grid(params, rolls: Sequence[float] = PAPER_ROLLS_DEG,
         found = lookup_grid(params, rolls, speeds)
         if found is not None:
             return found[0], found[1], True
-    from synth.plant.kinematics import generated_module
     generated_module()                                 # derive once, before any worker
     workers = max(1, min(int(workers), len(speeds)))
     chunks = [sorted(speeds[i::workers]) for i in range(workers)]
@@ -178,7 +173,6 @@ class GridBuild:
 
 def _machine_task(args) -> GridBuild:
     family, machine, rolls, speeds, cache = args
-    from synth.family.spec import machine_parameters
     start = time.perf_counter()
     grid, unreachable, cached = cached_grid(machine_parameters(family, machine), rolls, speeds,
                                             workers=1, cache=cache)
@@ -190,7 +184,6 @@ def build_grids(family, machines, rolls: Sequence[float] = PAPER_ROLLS_DEG,
                 cache: bool = True) -> list[GridBuild]:
     """The grids of ``machines`` (members of ``family``), in order, built on ``workers``
     local processes (one machine per task), each cached on disk."""
-    from synth.family.spec import machine_parameters
 
     out: list[GridBuild | None] = [None] * len(machines)
     if cache:                                          # cached grids: read here, no pool
@@ -204,7 +197,6 @@ def build_grids(family, machines, rolls: Sequence[float] = PAPER_ROLLS_DEG,
     if workers <= 1 or len(tasks) <= 1:
         built = [_machine_task(t) for t in tasks]
     else:
-        from synth.plant.kinematics import generated_module
         generated_module()
         with worker_pool(workers) as pool:
             built = list(pool.map(_machine_task, tasks))

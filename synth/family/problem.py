@@ -17,7 +17,9 @@ Example::
 
 from __future__ import annotations
 
+import json
 import time
+from pathlib import Path
 from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
 
@@ -29,6 +31,8 @@ from synth.errors import ParameterError
 from synth.family.grids import GridBuild, build_grids, stack_grids, stack_responses
 from synth.family.spec import Family, Machine, design_variants, load_family
 from synth.lti import PAPER_ROLLS_DEG, PAPER_SPEEDS
+from synth.design.criteria import evaluate_admittance
+from synth.design.parameterisation import design_target
 
 __all__ = ["FamilyProblem", "family_problem", "problem_from_grids", "load_plant_family",
            "save_union"]
@@ -75,7 +79,6 @@ class FamilyProblem:
         """``criterion`` and the rule's verdict of Y = num/den on the union and on each
         machine; ``worst_variant`` names the machine where J is largest (the union's
         value) and ``inadmissible`` lists machines where the rule fails."""
-        from synth.design.criteria import evaluate_admittance
 
         num, den = np.asarray(num, float), np.asarray(den, float)
         union = evaluate_admittance(num, den, None, self.problem, criterion=criterion)
@@ -96,7 +99,6 @@ class FamilyProblem:
 def admittance_of(network: Any, values: Mapping[str, float]) -> tuple[np.ndarray, np.ndarray]:
     """(num, den) of a design: SC-1…SC-5 (SC-5 by its natural parameters), a network
     string or a Network, with its values (the design's own parameterisation)."""
-    from synth.design.parameterisation import design_target
 
     target = design_target(network)
     return target.admittance(target.z_from(dict(values)))
@@ -106,8 +108,6 @@ def save_union(family: FamilyProblem, path) -> dict[str, Any]:
     """Write the union grid as a ModelGrid ``.npz`` (plus ``variant``, ``trim`` and
     ``machines`` keys: the index map) and its responses as ``<stem>.fr.npz``, so that any
     ``--plant PATH`` (the search, ``synth bound``) designs over the family's variants."""
-    import json
-    from pathlib import Path
 
     path = Path(path)
     g = family.problem.grid

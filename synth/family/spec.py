@@ -62,6 +62,7 @@ draws from the distributions, checked to differ from every design variant.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import json
 import math
 import tomllib
@@ -73,6 +74,9 @@ import numpy as np
 
 from synth.errors import ParameterError, SynthError
 from synth.lti import version_key
+from synth.calibration import parameter_set as ps
+from synth.plant import resolve_parameter_file
+from synth.plant.tyres import MagicFormulaMC
 
 __all__ = ["FamilyError", "FamilyParameter", "Family", "Machine", "load_family",
            "parse_family", "design_variants", "corner_variants", "sample", "machine_parameters",
@@ -241,28 +245,7 @@ def parse_family(data: Mapping[str, Any], source: str = "<dict>") -> Family:
     return family
 
 
-def resolve_parameter_file(name: str) -> Path:
-    """The layout file of a parameter-set name or JSON path: ``gsxr1000`` (and
-    ``gsxr1000_v2``) → ``gsxr1000_params.json``, ``gsxr1000_v1`` →
-    ``gsxr1000_v1_params.json``, ``sl2001`` → ``sl2001.json``, or an existing ``.json``
-    path (:class:`~synth.errors.ParameterError` if none exists)."""
-    from synth.calibration import parameter_set as ps
-
-    candidate = Path(name)
-    if candidate.suffix == ".json":
-        if not candidate.exists():
-            raise ParameterError(f"parameter file {name!r} does not exist")
-        return candidate
-    for stem in (name.removesuffix("_v2") + "_params", name):
-        path = ps.data_file(f"{stem}.json")
-        if path.exists():
-            return path
-    raise ParameterError(f"parameter set {name!r} not found (no synth/data/{name}_params.json "
-                         f"or {name}.json)")
-
-
 def _base_layout(name: str, where: str) -> dict[str, Any]:
-    from synth.calibration import parameter_set as ps
 
     try:
         layout = ps.load_layout(resolve_parameter_file(name))
@@ -343,7 +326,6 @@ def rider_mass_of(layout: dict[str, Any]) -> float:
 
 
 def _upper_share() -> float:
-    from synth.calibration import parameter_set as ps
     return float(ps.read_json(ps.FACTS_SOURCE)["measured_values_of_the_study_machine"]["rider"]
                  ["upper_body_share"])
 
@@ -351,7 +333,6 @@ def _upper_share() -> float:
 def trail_of(layout: dict[str, Any]) -> float:
     """Mechanical trail (m): where the steering axis through p2 meets the ground, less the
     front wheel centre's x (the upright contact point)."""
-    from synth.calibration import parameter_set as ps
     pts = layout["points_m"]
     return (ps.steering_axis_ground_x(tuple(pts["p2_twist_axis_joint_with_main_frame"]),
                                       layout["steering_axis_inclination_from_vertical_rad"])
@@ -360,7 +341,6 @@ def trail_of(layout: dict[str, Any]) -> float:
 
 def nominal_value(layout: dict[str, Any], path: str, where: str = "") -> float:
     """The base set's value at ``path`` (handles: scales are 1)."""
-    from synth.calibration import parameter_set as ps
 
     if path == "rider.mass_kg":
         return rider_mass_of(layout)
@@ -388,7 +368,6 @@ def _parallel_axis(d: np.ndarray, m: float) -> np.ndarray:
 
 
 def _apply_rider(layout: dict[str, Any], mass: float) -> None:
-    from synth.calibration import parameter_set as ps
 
     share = _upper_share()
     m, inert, pts = layout["masses_kg"], layout["inertias_kgm2"], layout["points_m"]
@@ -428,8 +407,6 @@ def _apply_trail(layout: dict[str, Any], trail: float) -> None:
 
 
 def _scaled_tyre(wheel, cornering: float, camber: float):
-    import dataclasses
-    from synth.plant.tyres import MagicFormulaMC
 
     tyre = wheel.tyre
     if not isinstance(tyre, MagicFormulaMC):
@@ -444,7 +421,6 @@ def _scaled_tyre(wheel, cornering: float, camber: float):
 def machine_parameters(family: Family, machine: Machine):
     """The :class:`~synth.plant.params.MotorcycleParameters` of one member of ``family``
     (validated by the plant; :class:`~synth.errors.ParameterError` if not physical)."""
-    from synth.calibration import parameter_set as ps
 
     layout = family.base_layout()
     values = dict(machine.values)

@@ -24,6 +24,13 @@ import numpy as np
 from synth.errors import ParameterError
 from synth.family.spec import Family, Machine, design_variants, sample
 from synth.lti import PAPER_ROLLS_DEG, PAPER_SPEEDS
+from synth.design.cache import frequency_responses
+from synth.design.criteria import evaluate_admittance
+from synth.design.problem import DesignProblem
+from synth.family.grids import cached_grid, pinned_env, worker_pool
+from synth.family.problem import admittance_of
+from synth.family.spec import machine_parameters
+from synth.plant.kinematics import generated_module
 
 __all__ = ["Design", "validate", "statistics", "evaluate_machine", "ValidationResult", "ENGINES"]
 
@@ -87,12 +94,6 @@ def statistics(result: ValidationResult) -> dict[str, dict[str, float]]:
 def evaluate_machine(args) -> dict[str, Any]:
     """One task: build (or read) the machine's grid, judge every design on it."""
     family, machine, designs, criterion, rolls, speeds = args
-    from synth.design.cache import frequency_responses
-    from synth.design.criteria import evaluate_admittance
-    from synth.design.problem import DesignProblem
-    from synth.family.grids import cached_grid
-    from synth.family.problem import admittance_of
-    from synth.family.spec import machine_parameters
 
     start = time.perf_counter()
     grid, _, cached = cached_grid(machine_parameters(family, machine), rolls, speeds, workers=1)
@@ -124,13 +125,11 @@ def validate(family: Family, designs: Sequence[Design], n: int = 100, seed: int 
         if tuple(round(v, 12) for v in m.values.values()) in design_set:
             raise ParameterError(f"machine {m.name} is a design variant: not out of sample")
     tasks = [(family, m, list(designs), criterion, list(rolls), list(speeds)) for m in machines]
-    from synth.plant.kinematics import generated_module
     generated_module()                                   # derive once, before any worker
     start = time.perf_counter()
     if engine == "serial":
         rows = [evaluate_machine(t) for t in tasks]
     elif engine == "local":                 # a pool also for 1 worker: the same workers
-        from synth.family.grids import worker_pool
         with worker_pool(max(1, int(workers))) as pool:
             rows = list(pool.map(evaluate_machine, tasks))
     else:
@@ -149,7 +148,6 @@ def _dask(tasks, workers: int, scheduler: str | None):
         from distributed import Client, LocalCluster
     except ImportError as exc:
         raise ParameterError("engine 'dask' needs dask[distributed] installed") from exc
-    from synth.family.grids import pinned_env
     if scheduler:
         client, cluster = Client(scheduler), None
     else:

@@ -17,16 +17,17 @@ Modules: :mod:`~synth.plant.kinematics` (symbolic derivation, generated code),
 :mod:`~synth.plant.export`.
 """
 
-from synth.plant.engine import MODEL_VERSION, Plant, build_grid, paper_grid
+from synth.plant.engine import MODEL_VERSION, Plant, build_grid, grid_version, paper_grid
 from synth.plant.linear import jacobians, linearize
 from synth.plant.model import INPUT_NAMES, Motorcycle
 from synth.plant.modes import Mode, classify
-from synth.plant.params import MotorcycleParameters, load_parameters
+from synth.plant.params import MotorcycleParameters, load_parameters, resolve_parameter_file
 from synth.plant.trim import Trim, TrimSolver, mirror
 from synth.plant.tyres import LinearTyre, MagicFormulaMC, PenaltyTyre, TyreModel
 
 __all__ = [
-    "MODEL_VERSION", "Plant", "build_grid", "paper_grid", "jacobians", "linearize",
+    "MODEL_VERSION", "Plant", "build_grid", "grid_version", "paper_grid", "jacobians",
+    "linearize", "resolve_parameter_file",
     "INPUT_NAMES", "Motorcycle", "Mode", "classify", "MotorcycleParameters",
     "load_parameters", "Trim", "TrimSolver", "mirror", "LinearTyre", "MagicFormulaMC",
     "PenaltyTyre", "TyreModel",

@@ -61,7 +61,7 @@ class Plant:
     @property
     def version(self) -> str:
         """Cache key of model code + parameters."""
-        return version_key(MODEL_VERSION, self.params.as_dict())
+        return grid_version(self.params)
 
     def trim(self, roll_deg: float, speed: float) -> Trim:
         """Steady turn at ``roll_deg`` (deg, positive = right) and ``speed`` (m/s)."""
@@ -118,8 +118,24 @@ def _grid_worker(args):
     return [t.summary() for t in trims], models
 
 
+def grid_version(params: MotorcycleParameters) -> str:
+    """The version key of every grid of ``params`` (model code + every parameter): what
+    :func:`build_grid` stamps on its :class:`~synth.lti.ModelGrid`.
+
+    Parameters
+    ----------
+    params : MotorcycleParameters
+        The machine.
+
+    Returns
+    -------
+    str
+    """
+    return version_key(MODEL_VERSION, params.as_dict())
+
+
 def _grid_paths(params: MotorcycleParameters, rolls, speeds):
-    version = version_key(MODEL_VERSION, params.as_dict())
+    version = grid_version(params)
     key = version_key(list(map(float, rolls)), list(map(float, speeds)))
     folder = cache_dir() / "plant" / f"{params.name}-{version}"
     return version, folder / f"grid-{key}.npz", folder / f"trims-{key}.json"

@@ -262,6 +262,39 @@ def validate(p: MotorcycleParameters) -> None:
 SHIPPED_ALIASES = {"gsxr1000": "gsxr1000_params"}
 
 
+def resolve_parameter_file(name: str) -> Path:
+    """The layout file of a parameter-set name or JSON path.
+
+    Parameters
+    ----------
+    name : str
+        ``gsxr1000`` (and ``gsxr1000_v2``: the shipped calibrated machine) →
+        ``gsxr1000_params.json``, ``gsxr1000_v1`` → ``gsxr1000_v1_params.json``, ``sl2001``
+        → ``sl2001.json``, any ``synth/data/<name>.json``, or an existing ``.json`` path.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    ParameterError
+        If no such file exists.
+    """
+    candidate = Path(name)
+    if candidate.suffix == ".json":
+        if not candidate.exists():
+            raise ParameterError(f"parameter file {name!r} does not exist")
+        return candidate
+    folder = Path(str(resources.files("synth") / "data"))
+    for stem in (SHIPPED_ALIASES.get(name, name), name.removesuffix("_v2") + "_params", name):
+        path = folder / f"{stem}.json"
+        if path.exists():
+            return path
+    raise ParameterError(f"parameter set {name!r} not found (no synth/data/{name}_params.json "
+                         f"or {name}.json)")
+
+
 def data_path(name: str) -> Path:
     """Path of a packaged data file ``synth/data/<name>.json`` (or a path as given)."""
     candidate = Path(name)

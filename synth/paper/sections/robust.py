@@ -21,8 +21,13 @@ import numpy as np  # noqa: E402
 
 from synth.design.sqp import optimize_network  # noqa: E402
 from synth.errors import SynthError  # noqa: E402
+from synth.family import load_family  # noqa: E402
+from synth.family.problem import family_problem  # noqa: E402
+from synth.family.spec import machine_parameters  # noqa: E402
+from synth.family.validation import Design, validate  # noqa: E402
 from synth.paper.context import PaperContext, json_safe  # noqa: E402
 from synth.paper.tables import Table  # noqa: E402
+from synth.plant import grid_version  # noqa: E402
 
 TITLE = "Robust designs: one network for a family of machines"
 
@@ -41,11 +46,6 @@ def _optimise(network, problem, ctx: PaperContext, start=None):
 
 
 def run(ctx: PaperContext) -> str:
-    from synth.family import load_family
-    from synth.family.grids import grid_version
-    from synth.family.problem import family_problem
-    from synth.family.spec import machine_parameters
-    from synth.family.validation import Design, validate
 
     family = load_family()
     n_machines = MACHINES.get(ctx.settings.mode, 0)
