@@ -26,6 +26,7 @@ from math import comb
 
 from synth.errors import ParameterError
 from topologies.filters import KIND_ORDER, Filters
+from topologies.general import count_general
 
 #: Largest element count for anything that enumerates non-series-parallel graphs
 #: (``--all``): 8 takes about a minute to count; each more element multiplies it.
@@ -106,6 +107,39 @@ def series_parallel_counts(f: Filters) -> dict[int, int]:
                             if f.admits(tuple(int(k == x) for x in KIND_ORDER)))
         else:
             counts[n] = 2 * sum(t for v, t in T.items() if sum(v) == n)
+    return counts
+
+
+def network_counts(f: Filters) -> dict[int, int]:
+    """Number of networks of each element count ``min..max`` passing ``f``.
+
+    Series-parallel networks are counted by formula (:func:`series_parallel_counts`, any
+    size up to :data:`COUNT_LIMIT`, nothing built); the others (``f`` not
+    series-parallel only) have no formula and are counted by enumeration
+    (:func:`topologies.general.count_general`), up to :data:`GENERAL_LIMIT` elements.
+
+    Parameters
+    ----------
+    f : topologies.filters.Filters
+        The filters (element counts, kinds, reducibility, series-parallel only).
+
+    Returns
+    -------
+    dict[int, int]
+        Element count → number of networks.
+
+    Raises
+    ------
+    ParameterError
+        Counting non-series-parallel networks beyond :data:`GENERAL_LIMIT` elements.
+    """
+    if not f.series_parallel_only and f.max_elements > GENERAL_LIMIT:
+        raise ParameterError(
+            f"counting non-series-parallel networks (--all) is limited to {GENERAL_LIMIT} "
+            f"elements (no formula: they are enumerated), got {f.max_elements}")
+    counts = series_parallel_counts(f)
+    if not f.series_parallel_only:
+        counts = {n: c + count_general(n, f) for n, c in counts.items()}
     return counts
 
 

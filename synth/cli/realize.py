@@ -9,8 +9,8 @@ from pathlib import Path
 from synth.cli import add_json_flag
 from synth.cli._options import add_plant_argument
 from synth.cli._paths import writable_file
-from synth.design import evaluate_admittance
 from synth.design.plant_source import load_plant
+from synth.design.reduction_check import reduction_plant_check
 from synth.errors import ParameterError
 from synth.lti import DESIGN_LOG10_RANGE
 from synth.poly import parse_coefficients
@@ -94,24 +94,12 @@ def parse_band(text: str) -> tuple[float, float] | None:
 
 
 def plant_check(result, plant: str | None) -> dict:
-    """J_f and stability on the plant of the original target, the reduced target and the
-    realised network's own response (the caller's check that the reduction is harmless)."""
-    import numpy as np
-
+    """The plant check of a reduced realisation
+    (:func:`synth.design.reduction_check.reduction_plant_check`) on ``--plant``."""
     grid, fr = load_plant(plant)
-    cases = {"original": (*result.reduction.original, None),
-             "reduced": (result.target[0], result.target[1], None)}
-    if result.network is not None:
-        cases["network"] = (result.target[0], result.target[1],
-                            response(result.network, result.values, fr.omega))
-    out = {}
-    for label, (num, den, y) in cases.items():
-        res = evaluate_admittance(np.asarray(num), np.asarray(den), y, grid, fr, "Jf")
-        out[label] = {"Jf": float(res.J), "stable": bool(res.stable),
-                      "worst_real_part": float(res.stability.worst_real_part)}
-    out["Jf_relative_change"] = abs(out["reduced"]["Jf"] - out["original"]["Jf"]) / abs(
-        out["original"]["Jf"])
-    return out
+    y = None if result.network is None else response(result.network, result.values, fr.omega)
+    return reduction_plant_check(result.reduction.original, result.target, grid, fr,
+                                 network_response=y)
 
 
 def run(args: argparse.Namespace) -> dict:

@@ -9,13 +9,12 @@ import sys
 
 from synth.cli import add_json_flag
 from synth.cli._paths import writable_file
-from synth.enumeration import GENERAL_LIMIT, check_enumerable, check_families, series_parallel_counts
+from synth.enumeration import check_enumerable, check_families, network_counts
 from synth.errors import ParameterError
 from synth.networks import parse_values, resolve_network
 from topologies import api as topologies    # not the package: see topologies/api.py
 from topologies.facts import describe, network_text
 from topologies.filters import Filters
-from topologies.general import count_general
 
 EXAMPLES = """\
 examples:
@@ -97,15 +96,7 @@ def enumerate_command(args: argparse.Namespace):
     filters = _filters(args)
     f = Filters.make(args.max_elements, **filters)
     if args.count:
-        # series-parallel networks by formula (any size up to the counting limit, nothing
-        # built); the others have no formula and are counted by enumeration, up to a limit
-        if not f.series_parallel_only and f.max_elements > GENERAL_LIMIT:
-            raise ParameterError(
-                f"counting non-series-parallel networks (--all) is limited to {GENERAL_LIMIT} "
-                f"elements (no formula: they are enumerated), got {f.max_elements}")
-        counts = series_parallel_counts(f)
-        if not f.series_parallel_only:
-            counts = {n: c + count_general(n, f) for n, c in counts.items()}
+        counts = network_counts(f)
         return {"counts": {str(n): c for n, c in counts.items()}, "total": sum(counts.values())}
     if args.families:
         check_families(f)

@@ -85,6 +85,7 @@ from synth.design.stability_rule import StabilityRule
 from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.networks import Network
 from synth.search.compiled import fast_target
+from synth.search.methods import optimize_sqp, outcome_from_result
 
 #: Random candidates screened by J_f per random start kept (as the full SQP does).
 POOL_PER_START = 16
@@ -325,8 +326,6 @@ def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyRe
     """
     problem = problem if problem is not None else as_problem(grid, fr)
     if criterion != "Jf":
-        from synth.search.methods import optimize_sqp
-
         return optimize_sqp(subject, grid, fr, criterion=criterion, seed=seed,
                             n_starts=n_starts, max_iter=max_iter, problem=problem)
     t_begin = time.perf_counter()
@@ -448,8 +447,6 @@ def _exactly_verified(fam: _Family, exact: Parameterisation, z_best: np.ndarray,
 def _result(fam: _Family, exact: Parameterisation, best: tuple[float, np.ndarray] | None,
             records: list[dict], elapsed: float) -> dict[str, Any]:
     """The search outcome of the best design, its J and stability re-evaluated exactly."""
-    from synth.search.methods import outcome_from_result
-
     detail = {"active_trims": len(fam.active), "full_checks": fam.full_checks + 1}
     if best is None:
         z = fam.target.z_from(records[0]["params"]) if records else None
