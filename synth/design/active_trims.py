@@ -1,16 +1,11 @@
 """Constraint generation over trims: the one active-set strategy of the optimisers.
 
-At a minimax optimum over the 560 trims of Ω only a handful of trims bind (the study's
-worst cases: low speed, high roll, high-speed weave).  Both optimisers, SQP
-(:mod:`synth.design.sqp`) and the search's (:mod:`synth.search.active_set`), therefore
-solve the epigraph problem (:class:`~synth.design.epigraph.EpigraphProblem`) on a few
-*active* trims, check the point on every trim (:func:`check_grid`), add the worst
-violators and solve again (:func:`solve_on_active_trims`).  The active sets
-(:class:`ActiveTrims`) can be fresh for each solve (SQP) or shared by every start of a
-network (the search).
-
-A result is never taken from this loop alone: the optimisers re-evaluate their final
-point with :func:`synth.design.epigraph.verify` on every model.
+The epigraph problem is solved on a few *active* trims (:class:`ActiveTrims`), the point
+checked on every trim (:func:`check_grid`), the worst violators added and the problem
+solved again (:func:`solve_on_active_trims`).  At a minimax optimum over the 560 trims
+only a handful bind, so the sets stay small.  A result is never taken from this loop
+alone: the optimisers re-evaluate their final point with
+:func:`synth.design.epigraph.verify`.  See ``docs/design_notes.md``, "The optimisation core".
 """
 
 from __future__ import annotations

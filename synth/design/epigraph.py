@@ -1,17 +1,11 @@
-"""The optimisation core shared by SQP (:mod:`synth.design.sqp`) and the search's
-active-set optimiser (:mod:`synth.search.active_set`).
+"""The optimisation core shared by SQP and the search's J_f optimiser: the epigraph problem.
 
-* :class:`EpigraphProblem` — objective, constraints and Jacobians of one (network
-  parameterisation, criterion, plant): the epigraph form ``minimise t`` subject to
-  ``t ≥ J_m`` (J_f) or the J_t sector constraints per trim, the stability rule's margin
-  per trim (:mod:`synth.design.stability_rule`, both clauses) and the parameterisation's own
-  constraints; it can be restricted to active trims (constraint generation).
-* :func:`solve_slsqp` — one SLSQP run on it.
-* :func:`verify` — the independent verdict at a point: the criteria module on every
-  model (the stability rule included) and the parameterisation's constraints.
-
-Eigenvalue gradients are first-order perturbation theory for the one mode per trim each
-constraint picks (right/left eigenvectors by inverse iteration, :func:`mode_vectors`).
+:class:`EpigraphProblem` (objective, constraints and Jacobians of one parameterisation,
+criterion and plant, optionally on active trims only), :func:`solve_slsqp` (one SLSQP
+run) and :func:`verify` (the independent verdict at a point: the criteria module on every
+model, the stability rule included).  Eigenvalue gradients are first-order perturbation
+theory for the one mode per trim each constraint picks (:func:`mode_vectors`).  See
+``docs/design_notes.md``, "The optimisation core".
 """
 
 from __future__ import annotations

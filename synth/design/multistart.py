@@ -1,13 +1,9 @@
 """One start of an optimisation, and the choice of starts: shared by SQP and the search.
 
-* :func:`run_start` — a local optimisation from one start: for J_f first without the
-  stability constraints, then (if the point fails the rule) with them, each solve by
-  constraint generation over trims (:mod:`synth.design.active_trims`); a repair run for a
-  point ending just outside the rule; restarts that polish a feasible J_f result; and the
-  start itself kept if SLSQP ends worse.  The verdict is always the independent one of
-  :func:`synth.design.epigraph.verify`.
-* :func:`screen_starts` — random starts screened by the criterion over a pool, spread
-  apart, optionally stable ones first.
+:func:`run_start` is the local optimisation from one start and :func:`screen_starts`
+the screened random starts; the steps of each are in ``docs/design_notes.md``, "The
+optimisation core".  The verdict is always the independent one of
+:func:`synth.design.epigraph.verify`.
 """
 
 from __future__ import annotations

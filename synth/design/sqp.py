@@ -1,27 +1,11 @@
 """The study's SQP optimisations: minimise J_t or J_f over a network's parameters.
 
-Formulation (epigraph, so SLSQP sees smooth constraints instead of a max):
-
-    minimise  t/t₀   over  (z, t),  z = log parameters (passivity by construction; SC-5:
-              square roots of the biquadratic's scaled coefficients)
-    J_f:  t − J_m(z) ≥ 0 for every model m,  J_m = max_ω W/|1 + jωYG|   (analytic gradient)
-    J_t:  t·ζ_i − √(1 − ζ_i²) ≥ 0 for every mode with Im λ_i > 4 (⇔ tan φ_i ≤ t, and
-          finite even for unstable modes), taken per model as the minimum over its modes
-    stability: bound_i − Re λ_i ≥ 0 for every mode, per model the minimum — the rule of
-          :mod:`synth.design.stability_rule` (bound −σ for |Im λ| > 1 rad/s, the slow-mode
-          bound max(0, ρ_nom) + τ below), less a slack of 1e-5 1/s
-    SC-5: the spec's PR theorem a1·d1 ≥ (√(a0 d2) − √(a2 d0))² on square-root coefficient
-          variables that may be exactly 0, so the degenerate biquadratics are included
-          (see :class:`~synth.design.parameterisation.BiquadraticParameterisation`)
-
-The optimisation core is shared with the search: the epigraph problem, SLSQP and the
-independent verdict (:mod:`synth.design.epigraph`), constraint generation over trims
-(:mod:`synth.design.active_trims`), one start and the choice of random starts
-(:mod:`synth.design.multistart`).  This module adds the study's multi-start (the hand
-start, then ``n_random`` screened random starts from ``numpy.random.default_rng(seed)``)
-and SC-5's boundary starts: the boundary networks (:data:`SC5_BOUNDARY_NETWORKS`),
-screened on value grids by J_f (:func:`_screen_network`), optimised, and written as
-biquadratics.
+:func:`optimize_network` runs the study's multi-start (the hand start, then ``n_random``
+screened random starts from ``numpy.random.default_rng(seed)``, and for SC-5 the
+boundary networks :data:`SC5_BOUNDARY_NETWORKS`) on the optimisation core shared with
+the search (:mod:`synth.design.epigraph`, :mod:`synth.design.active_trims`,
+:mod:`synth.design.multistart`).  The formulation (epigraph form, log parameters, SC-5 on
+the PR test of ``docs/problem.md``) is in ``docs/design_notes.md``, "SQP's formulation".
 
 Example::
 

@@ -1,63 +1,13 @@
 """The search's J_f optimiser: multi-start SQP with constraint generation over the trims.
 
-Why: the full problem has 560 J_f constraints (one per trim) and 560 stability
-constraints, and every stability evaluation is an eigenvalue solve of all 560 closed
-loops (≈ 60 ms; its gradient several times that).  At an optimum only a handful of trims
-are active (the worst-case trims of the study: low speed, high roll), so each start is
-solved on a small *active set* of trims and checked on the whole grid:
-
-1. **Starts** — the hand start and a pool of ``POOL_PER_START × n_starts`` random starts
-   (:meth:`Parameterisation.random_starts`) are scored by the batched J_f on all 56,000
-   (trim, frequency) pairs (no eigenvalues); the ``n_starts`` best distinct ones (no two
-   within a factor 1.5 in every value) and the hand start are kept, best score first.
-2. **Pass 1, J_f alone** — constraint generation over trims
-   (:func:`synth.design.active_trims.solve_on_active_trims`, the optimisation core shared
-   with :mod:`synth.design.sqp`): SLSQP on the family's active J_f trims, then J_f on all
-   56,000 pairs and the stability rule on all 560 trims; trims whose J_m exceeds the
-   relaxed J (and those within ``NEAR_RTOL`` of the worst) join the set, and the solve
-   repeats, at most ``MAX_ROUNDS`` rounds.  An optimum that satisfies the rule everywhere
-   with no J_f violator is a local optimum of the full problem (its feasible set is a
-   subset of the relaxation's).  One that fails the rule is deferred, its failing trims
-   added to the family's stability set.
-3. **Pass 2, the stability stage** — the deferred starts (best start score first, at most
-   ``MAX_CONSTRAINED``) are resumed by :func:`synth.design.multistart.run_start`, the same
-   local optimisation SQP runs per start, with the family's active trims: from the J_f
-   optimum, and while no stable design is known, if none is found from there, from the
-   start point (J_f alone can run to the bounds); while none is known, at most
-   ``MAX_FAILURES`` starts may fail.
-4. **Pruning** (heuristics, they only save time): a start whose relaxed optimum is no
-   better (to ``PRUNE_RTOL``) than the best fully verified design so far is abandoned
-   before its full check (a relaxation's value never exceeds the full problem's at the
-   same point); so is one whose first J_f-only optimum repeats an earlier start's
-   (within ``SAME_POINT_FACTOR``).  The active
-   set is shared by the starts of one family, so later starts usually need one check.
-
-5. **Parent starts** (``warm_starts``, handed over by the runner: the stored optima of
-   the families this one contains with one element at its limit, see
-   :mod:`synth.search.parents`) — each parent's design at the limit itself (the removed
-   element at its bound) is checked on the whole grid first, in J_f order, and the first
-   stable one becomes the best so far: the family never ends worse than that parent
-   (its J_f on all pairs is the parent's up to the bound's approximation).  Each parent
-   also gives the removed element at the ``WARM_KEEP`` best of ``WARM_DECADES`` (by J_f
-   screening); that start goes straight into the stability stage (it is next to a
-   stable design; J_f alone runs from there to |Y| → ∞) and takes pass 1 like any
-   other (its stability stage is not repeated in the second pass); only the
-   ``WARM_STAGED`` best scored of these go straight into the stability stage, the others
-   take pass 1 only.  With parent starts the second pass resumes at most
-   ``WARM_CONSTRAINED`` deferred starts (the stability stage is where the time goes).
-   When every parent was searched without a stable design, one failed stability-stage
-   start ends the family (``UNSTABLE_LINEAGE_FAILURES``), without the retry from its
-   start point.
-6. **Compiled admittance** — the optimiser works on :func:`synth.search.compiled.fast_target`
-   (the network's polynomials as monomial sums; ``Network.admittance`` was 46 % of the
-   CPU time of the stability stage); the stored verdict uses ``Network.admittance``.
-
-The result is honest whatever the heuristics do: the design returned is re-evaluated with
-:func:`synth.design.criteria.evaluate_admittance` (J_f exactly over all 560 × 100 pairs,
-stability by the eigenvalues of all 560 closed loops) and that verdict is what is stored.
-
-J_t searches use :func:`synth.search.methods.optimize_sqp` unchanged (no frequency grid
-to screen on).
+:func:`optimize_active_set` screens starts by the batched J_f, solves each on a small set
+of active trims shared by the starts of one network (pass 1: J_f alone; pass 2: the
+stability stage, :func:`synth.design.multistart.run_start`), prunes starts that cannot
+win, and takes parent starts from the runner.  The steps and why they are sound are in
+``docs/design_notes.md``, "The search's J_f optimiser".  Whatever the heuristics do, the
+design returned is re-evaluated exactly (:func:`synth.design.criteria.evaluate_admittance`
+on all 560 × 100 pairs and 560 closed loops) and that verdict is what is stored.  J_t
+searches use :func:`synth.search.methods.optimize_sqp`.
 
 Example::
 

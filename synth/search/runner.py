@@ -15,7 +15,6 @@ Example::
 
 from __future__ import annotations
 
-import hashlib
 import json
 import math
 import sys
@@ -42,6 +41,7 @@ from synth.search.store import ResultRecord, ResultStore, Scope, StoreLock, chec
 from synth.search.tasks import NO_NETWORK, Task, TaskConfig, check_optimizer, task_seed
 import topologies
 from topologies import canonical_key, same_family
+from topologies.artefact import grouping_version
 from topologies.filters import Filters
 
 CRITERIA = ("Jf", "Jt")
@@ -389,9 +389,10 @@ def _plan(spec: SearchSpec, store: ResultStore, families: Iterable[FamilyLike] |
 
 
 def enumerator_fingerprint() -> str:
-    """Hash of the :mod:`topologies` sources: a changed enumerator never reuses a plan."""
-    files = sorted(p for d in topologies.__path__ for p in Path(d).glob("*.py"))
-    return version_key(*[hashlib.sha256(p.read_bytes()).hexdigest() for p in files])
+    """The enumerator's and the grouping's code version
+    (:func:`topologies.artefact.grouping_version`): a changed enumerator never reuses a
+    plan, an edit of their documentation keeps it."""
+    return grouping_version()
 
 
 class _ParentStarts:
