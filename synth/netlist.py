@@ -64,21 +64,63 @@ _INDEX = re.compile(r"[0-9A-Za-z_]*\Z")
 
 # -- electrical values ------------------------------------------------------------------
 def electrical_value(kind: Kind, value: float) -> float:
-    """Electrical analogue of a mechanical value: L = 1/k (H), R = 1/c (Ω), C = b (F)."""
+    """Electrical analogue of a mechanical value: L = 1/k (H), R = 1/c (Ω), C = b (F).
+
+    Parameters
+    ----------
+    kind : Kind
+        The element's kind.
+    value : float
+        Its mechanical value: k in N·m/rad, c in N·m·s/rad or b in kg·m² (> 0).
+
+    Returns
+    -------
+    float
+        L in H, R in Ω or C in F (force–current analogy).
+    """
     return value if kind is Kind.INERTER else 1.0 / value
 
 
 def mechanical_value(kind: Kind, value: float) -> float:
-    """Inverse of :func:`electrical_value`: k = 1/L, c = 1/R, b = C."""
+    """Inverse of :func:`electrical_value`: k = 1/L, c = 1/R, b = C.
+
+    Parameters
+    ----------
+    kind : Kind
+        The element's kind.
+    value : float
+        Its electrical value: L in H, R in Ω or C in F (> 0).
+
+    Returns
+    -------
+    float
+        k in N·m/rad, c in N·m·s/rad or b in kg·m².
+    """
     return value if kind is Kind.INERTER else 1.0 / value
 
 
 def parse_spice_number(token: str, letter: str | None = None) -> float:
     """A SPICE number such as ``"2.5"``, ``"1e-3"``, ``"1.5m"``, ``"1k"``, ``"1meg"``, ``"10mH"``.
 
-    ``letter`` (``"L"``, ``"R"`` or ``"C"``) allows that element's unit word after the
-    suffix.  Note the SPICE convention: ``m`` is milli and ``meg`` is mega, ``f`` is femto.
-    Raises :class:`NetworkParseError` for anything else; the text is never evaluated.
+    Note the SPICE convention: ``m`` is milli and ``meg`` is mega, ``f`` is femto.  The text
+    is never evaluated.
+
+    Parameters
+    ----------
+    token : str
+        The number as written in the netlist.
+    letter : str, optional
+        ``"L"``, ``"R"`` or ``"C"``: allows that element's unit word after the suffix.
+
+    Returns
+    -------
+    float
+        The value, scaled by its suffix.
+
+    Raises
+    ------
+    NetworkParseError
+        Anything that is not a plain SPICE number.
     """
     match = _NUMBER.match(token)
     if not match:
@@ -431,13 +473,42 @@ def ngspice_admittance(subckt_text: str, omega_min: float, omega_max: float,
                        points_per_decade: int = 20, name: str | None = None,
                        executable: str = "ngspice", timeout_s: float = 60.0
                        ) -> tuple[np.ndarray, np.ndarray]:
-    """Y(jω) of a subcircuit simulated by ngspice: (ω in rad/s, complex I/V).
+    """Y(jω) of a subcircuit simulated by ngspice.
 
     Drives port t1 with a 1 A AC current source, grounds port t2, runs an AC sweep
     (ngspice frequencies are in Hz: ω/2π) and returns Y = 1/V(t1), which under the
     force–current analogy is the mechanical admittance in N·m·s/rad.  A 1e15 Ω shunt from
     every node to ground (``rshunt``) gives floating nodes (inerters in series) a DC path;
     it changes Y by about 1e-15 S, far below any tolerance used here.
+
+    Parameters
+    ----------
+    subckt_text : str
+        The netlist, with one ``.subckt`` whose ports are t1 and t2.
+    omega_min, omega_max : float
+        The sweep's range (rad/s).
+    points_per_decade : int, optional
+        Sweep points per decade.
+    name : str, optional
+        The subcircuit's name (default: the netlist's first ``.subckt``).
+    executable : str, optional
+        The ngspice program, looked up on PATH.
+    timeout_s : float, optional
+        Time limit of the simulation (s).
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        ω (rad/s) and the complex admittance Y(jω) (N·m·s/rad).
+
+    Raises
+    ------
+    FileNotFoundError
+        ngspice is not on PATH.
+    NetworkParseError
+        The netlist has no ``.subckt``.
+    RuntimeError
+        ngspice failed.
     """
     exe = shutil.which(executable)
     if exe is None:

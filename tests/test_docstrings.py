@@ -10,6 +10,7 @@ name there that becomes documented fails too, so the list only shrinks.
 
 from __future__ import annotations
 
+import enum
 import importlib
 import inspect
 import re
@@ -25,38 +26,6 @@ PUBLIC = ("synth.networks", "synth.pr", "synth.poly", "synth.netlist", "synth.lt
 #: files belong to the recalibration this round), SQP's (being refactored), and the
 #: result and settings dataclasses.
 PENDING = {
-    "synth.design.CriterionResult",
-    "synth.design.JfResult",
-    "synth.design.OptimizationResult",
-    "synth.design.StabilityResult",
-    "synth.design.StartOutcome",
-    "synth.design.closed_loop_eigenvalues",
-    "synth.design.closed_loop_matrices",
-    "synth.design.convex.ConvexResult",
-    "synth.design.convex.ConvexSettings",
-    "synth.design.convex.DamperScan",
-    "synth.design.convex.DesignFamily",
-    "synth.design.convex.OrderCurve",
-    "synth.design.convex.StepRecord",
-    "synth.design.convex.min_real_part_kyp",
-    "synth.design.convex.min_real_part_sos",
-    "synth.design.convex.network_family",
-    "synth.design.convex.pr_constraints_kyp",
-    "synth.design.convex.pr_constraints_sos",
-    "synth.design.convex.pr_family",
-    "synth.design.optimize_network",
-    "synth.netlist.electrical_value",
-    "synth.netlist.mechanical_value",
-    "synth.netlist.ngspice_admittance",
-    "synth.netlist.parse_spice_number",
-    "synth.networks.Biquadratic",
-    "synth.networks.Element",
-    "synth.networks.GraphNetwork",
-    "synth.networks.Kind",
-    "synth.networks.Network",
-    "synth.networks.Parallel",
-    "synth.networks.Series",
-    "synth.networks.SeriesParallelNetwork",
     "synth.paper.PaperResult",
     "synth.paper.PaperSettings",
     "synth.paper.settings_for",
@@ -69,7 +38,6 @@ PENDING = {
     "synth.plant.Plant",
     "synth.plant.Trim",
     "synth.plant.TrimSolver",
-    "synth.plant.TyreModel",
     "synth.plant.build_grid",
     "synth.plant.classify",
     "synth.plant.jacobians",
@@ -122,8 +90,16 @@ def documented_parameters(doc: str | None, sections=("Parameters",)) -> set[str]
     return names
 
 
+#: Constructors a public class may inherit without defining one: ``object.__init__`` (an
+#: interface such as :class:`synth.networks.Network`) and the enum machinery's (an enum's
+#: members are its values, not constructor parameters).
+_INHERITED_INITS = (object.__init__, enum.Enum.__init__)
+
+
 def _signature_parameters(obj) -> list[str]:
     target = obj.__init__ if inspect.isclass(obj) else obj
+    if target in _INHERITED_INITS:
+        return []          # no constructor of its own: nothing of the project's to document
     try:
         sig = inspect.signature(target)
     except (TypeError, ValueError):
@@ -155,6 +131,24 @@ def test_the_section_parser_reads_numpydoc():
     """
     assert documented_parameters(doc) == {"x", "y", "args", "name"}
     assert documented_parameters("Summary only.") == set()
+
+
+def test_inherited_constructors_have_nothing_to_document():
+    class Interface:
+        """No constructor."""
+
+    class Colour(enum.Enum):
+        """No constructor either."""
+        RED = "r"
+
+    class Own:
+        """A constructor of its own, undocumented."""
+
+        def __init__(self, x):
+            self.x = x
+
+    assert _missing(Interface) == [] and _missing(Colour) == []
+    assert _missing(Own) == ["x"]
 
 
 def test_pending_is_known():

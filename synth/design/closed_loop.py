@@ -171,9 +171,23 @@ def realize_admittance(num: np.ndarray, den: np.ndarray) -> CompensatorRealizati
 
 
 def closed_loop_matrices(plant, num: np.ndarray, den: np.ndarray) -> np.ndarray:
-    """Closed-loop state matrices on [x; x_c], shape (n_models, n + n_c, n + n_c).
+    """Closed-loop state matrices on [x; x_c], one per model.
 
-    ``plant``: a ModelGrid, SteeringLoop or DesignProblem (see :func:`steering_loop`)."""
+    Parameters
+    ----------
+    plant : ModelGrid or SteeringLoop or DesignProblem
+        The plant's linear models, one per trim (see :func:`steering_loop`).
+    num : numpy.ndarray
+        Numerator coefficients of the network's admittance Y, highest power first
+        (Y in N·m·s/rad).
+    den : numpy.ndarray
+        Denominator coefficients of Y, highest power first.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (n_models, n + n_c, n + n_c): n plant states, n_c compensator states (1/s).
+    """
     data = loop_data(plant)
     comp = realize_admittance(num, den)
     m, n = data.b.shape
@@ -209,15 +223,29 @@ def is_stiff(num: np.ndarray, den: np.ndarray) -> bool:
 
 
 def closed_loop_eigenvalues(plant, num: np.ndarray, den: np.ndarray) -> np.ndarray:
-    """Closed-loop eigenvalues (rad/s), shape (n_models, n_comp + n_states), batched.
-
-    ``plant``: a ModelGrid, SteeringLoop or DesignProblem (see :func:`steering_loop`; hold
-    a SteeringLoop or DesignProblem for repeated calls: a bare grid's loop is rebuilt).
+    """Closed-loop eigenvalues, batched over the models.
 
     Computed from the Hessenberg form (:func:`closed_loop_hessenberg`, dhseqr), or, for a
     compensator with a pole faster than :data:`STIFF_POLE`, by the balanced general
-    eigensolver; the order of the eigenvalues within a model is LAPACK's, not that of
-    the physical states."""
+    eigensolver.  Hold a SteeringLoop or DesignProblem for repeated calls: a bare grid's
+    loop is rebuilt each call.
+
+    Parameters
+    ----------
+    plant : ModelGrid or SteeringLoop or DesignProblem
+        The plant's linear models, one per trim (see :func:`steering_loop`).
+    num : numpy.ndarray
+        Numerator coefficients of the network's admittance Y, highest power first
+        (Y in N·m·s/rad).
+    den : numpy.ndarray
+        Denominator coefficients of Y, highest power first.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex, shape (n_models, n_comp + n_states): real parts in 1/s, imaginary parts in
+        rad/s; the order within a model is LAPACK's, not that of the physical states.
+    """
     loop = steering_loop(plant)
     if is_stiff(num, den):
         return np.linalg.eigvals(closed_loop_matrices(loop, num, den))

@@ -66,8 +66,21 @@ StabilityResult = StabilityVerdict
 class CriterionResult:
     """Value of a criterion with its worst case and the stability verdict.
 
-    ``worst`` = {"roll_deg": deg, "speed": m/s, "omega": rad/s}; ``detail`` holds the
-    model index and the criterion-specific cause (J_f term, J_t eigenvalue).
+    Attributes
+    ----------
+    criterion : str
+        ``"Jt"``, ``"Jf"`` or ``"stability"``.
+    J : float
+        The criterion's value (dimensionless; for ``"stability"`` the rule's smallest
+        margin, 1/s); ``inf`` when it is undefined.
+    stable : bool
+        The stability rule's verdict on every model.
+    worst : dict
+        Where J is attained: ``{"roll_deg": deg, "speed": m/s, "omega": rad/s}``.
+    detail : dict, optional
+        The model index and the criterion-specific cause (J_f term, J_t eigenvalue, ties).
+    stability : StabilityResult, optional
+        The stability rule's full verdict, if evaluated.
     """
 
     criterion: str
@@ -93,8 +106,16 @@ class CriterionResult:
 class JfResult:
     """J_f for one or many admittances.
 
-    ``J``: float, or (n_vec,) array; ``model_index``, ``freq_index``: where the maximum
-    is attained; ``term``: "road" (|P11|/|1+L|) or "nyquist" (γ/|1+L|) per vector.
+    Attributes
+    ----------
+    J : float or numpy.ndarray
+        J_f (dimensionless), or one per admittance, shape (n_vec,).
+    model_index : int or numpy.ndarray
+        Index of the model (trim) where the maximum is attained.
+    freq_index : int or numpy.ndarray
+        Index of the design frequency where the maximum is attained.
+    term : str or numpy.ndarray
+        Which term attains it: ``"road"`` (|P11|/|1+L|) or ``"nyquist"`` (γ/|1+L|).
     """
 
     J: float | np.ndarray

@@ -44,7 +44,44 @@ RESONANCE_NUDGE = 0.01
 
 @dataclass
 class StartOutcome:
-    """What one start did: where it began and ended, and the independent verdict there."""
+    """What one start did: where it began and ended, and the independent verdict there.
+
+    Parameter values are in their element units (k N·m/rad, c N·m·s/rad, b kg·m²; SC-5:
+    the biquadratic's coefficients).
+
+    Attributes
+    ----------
+    label : str
+        Which start: ``"hand"``, ``"random 3"``, a boundary network's name, ….
+    start : dict[str, float]
+        The start's parameter values.
+    start_J : float or None
+        The criterion at the start (None if undefined there).
+    start_stable : bool
+        The stability rule's verdict at the start.
+    params : dict[str, float]
+        The parameter values it ended at.
+    J : float or None
+        The criterion there, by the independent verdict (None if undefined).
+    stable : bool
+        The stability rule's verdict there.
+    success : bool
+        Whether SLSQP reported success.
+    message : str
+        SLSQP's message (and notes of repairs or a kept start).
+    iterations : int
+        SLSQP iterations, all solves together.
+    evaluations : int
+        Objective evaluations, all solves together.
+    elapsed_s : float
+        Wall time of the start (s).
+    worst : dict, optional
+        Where J is attained: ``{"roll_deg", "speed", "omega"}`` (deg, m/s, rad/s).
+    unstable_mode : dict, optional
+        The stability rule's binding mode when the end point fails the rule.
+    rounds : int, optional
+        J_f: solve/check rounds of constraint generation over trims, all solves together.
+    """
 
     label: str
     start: dict[str, float]

@@ -47,7 +47,36 @@ SC5_BOUNDARY_NETWORKS = ("SC-2", "SC-3", "SC-4", "s(c,p(k,b))", "s(k,p(c,b))", "
 
 @dataclass
 class OptimizationResult:
-    """The best stable outcome over all starts (``stable`` False if none stabilised)."""
+    """The best stable outcome over all starts (``stable`` False if none stabilised).
+
+    Attributes
+    ----------
+    network : str
+        The network optimised (its name or its grammar text).
+    criterion : str
+        ``"Jt"`` or ``"Jf"``.
+    params : dict[str, float]
+        The best parameter values (k N·m/rad, c N·m·s/rad, b kg·m²; SC-5: the
+        biquadratic's coefficients).
+    J : float or None
+        The criterion there (dimensionless; None when no start gave a defined value).
+    worst : dict
+        Where J is attained: ``{"roll_deg", "speed", "omega"}`` (deg, m/s, rad/s).
+    stable : bool
+        The stability rule's verdict on every model.
+    starts : list[StartOutcome]
+        Every start, in the order run.
+    elapsed_s : float
+        Wall time of the whole optimisation (s).
+    evaluation : CriterionResult, optional
+        The independent evaluation of the best point.
+    coefficients : dict, optional
+        The admittance's coefficients ``{"num", "den"}``, highest power first (SC-5).
+    unstable_mode : dict, optional
+        The stability rule's binding mode when no start satisfies the rule.
+    screening : list, optional
+        SC-5 on J_f: each boundary network's screening (see :func:`_screen_network`).
+    """
 
     network: str
     criterion: str
@@ -194,25 +223,67 @@ def optimize_network(network: Any, grid: "ModelGrid | DesignProblem",
                      raise_if_infeasible: bool = True, screen: int | None = None,
                      boundary_results: Mapping[str, OptimizationResult] | None = None
                      ) -> OptimizationResult:
-    """SQP (SLSQP) minimisation of ``criterion`` ("Jt" or "Jf") over a network's parameters.
+    """SQP (SLSQP) minimisation of ``criterion`` over a network's parameters.
 
-    ``network``: 'SC-1'…'SC-5', a network string, a Network or a Parameterisation.
-    ``grid``: a :class:`~synth.design.problem.DesignProblem` (``fr``, ``gamma``, ``road``
-    and ``rule`` default to its own), or a ModelGrid with its ``fr`` (defaults γ = 16,
-    the wheelbase road, :data:`~synth.design.stability_rule.DEFAULT_RULE`).
-    ``starts``: explicit start parameter dicts (default: the hand start, and for SC-5 also
-    the optima of boundary networks — on J_t all of :data:`SC5_BOUNDARY_NETWORKS`, on J_f
-    the :data:`SCREEN_NETWORKS` best screened, listed in the result's ``screening`` — so
-    SC-5 is never worse than those: a start's outcome is never worse than its feasible
-    start point); ``n_random``
-    spread random starts are added, each the best of a screened pool (``screen``
-    candidates in all, default 16·n_random for J_f — screened by the cheap batched J_f —
-    and 3·n_random for J_t — screened by J_t): stable candidates first, then by value.  Returns the best start whose independently
-    re-evaluated final point is stable (and PR for SC-5).  If none is, raises
-    :class:`InfeasibleError` (or, with ``raise_if_infeasible=False``, returns the least
-    bad outcome with ``stable=False``).  ``boundary_results``: SC-5 only, already computed
-    optima of some of :data:`SC5_BOUNDARY_NETWORKS` (by name) to start from instead of
-    re-optimising them (e.g. the SC-2 … SC-4 rows of the study's tables).
+    The hand start (for SC-5 also the optima of boundary networks, so SC-5 is never worse
+    than those: a start's outcome is never worse than its feasible start point) and
+    ``n_random`` screened random starts are run; the result is the best start whose
+    independently re-evaluated final point satisfies the stability rule (and is PR for SC-5).
+
+    Parameters
+    ----------
+    network : str or Network or Parameterisation
+        ``"SC-1"`` … ``"SC-5"``, a network string such as ``"s(k,c,b)"``, a Network or a
+        Parameterisation.
+    grid : ModelGrid or DesignProblem
+        The plant: a :class:`~synth.design.problem.DesignProblem` (``fr``, ``gamma``,
+        ``road`` and ``rule`` default to its own), or a ModelGrid with its ``fr``.
+    fr : FrequencyResponseSet, optional
+        The plant's responses on the design frequencies (rad/s); needed for J_f with a bare
+        ModelGrid.
+    criterion : str, optional
+        ``"Jt"`` or ``"Jf"`` (default).
+    starts : sequence of dict, optional
+        Explicit start parameter values (k N·m/rad, c N·m·s/rad, b kg·m²), instead of the
+        hand start and SC-5's boundary starts.
+    n_random : int, optional
+        Random starts added (≥ 0), each the best of a screened pool: stable candidates
+        first, then by value.
+    seed : int, optional
+        Seed of ``numpy.random.default_rng`` for the random starts.
+    max_iter : int, optional
+        SLSQP iterations per solve (≥ 1).
+    gamma : float, optional
+        J_f's Nyquist weight γ (default 16, or the DesignProblem's).
+    road : str, optional
+        ``"both"`` (the wheelbase-delayed road, default) or ``"front"``.
+    spread : float, optional
+        Random candidates lie within this factor of the generic start.
+    rule : StabilityRule, optional
+        The stability rule (default :data:`~synth.design.stability_rule.DEFAULT_RULE`).
+    raise_if_infeasible : bool, optional
+        If no start satisfies the rule: raise :class:`InfeasibleError` (default), or
+        return the least bad outcome with ``stable=False``.
+    screen : int, optional
+        Candidates screened for the random starts (default 16·n_random for J_f, screened by
+        the batched J_f, and 3·n_random for J_t, screened by J_t).
+    boundary_results : mapping of str to OptimizationResult, optional
+        SC-5 only: already computed optima of some of :data:`SC5_BOUNDARY_NETWORKS` (by
+        name) to start from instead of re-optimising them (e.g. the SC-2 … SC-4 rows of the
+        study's tables).  On J_t all boundary networks are started from, on J_f the
+        :data:`SCREEN_NETWORKS` best screened (listed in the result's ``screening``).
+
+    Returns
+    -------
+    OptimizationResult
+        The best stable outcome, with every start's.
+
+    Raises
+    ------
+    InfeasibleError
+        No start satisfies the stability rule (with ``raise_if_infeasible``).
+    ParameterError
+        An unknown criterion, ``n_random < 0``, ``max_iter < 1``, or J_f without responses.
     """
     t_begin = time.perf_counter()
     criterion = normalize_criterion(criterion)

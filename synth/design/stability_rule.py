@@ -91,13 +91,33 @@ DEFAULT_RULE = StabilityRule()
 class StabilityVerdict:
     """Verdict of the rule over a grid.
 
-    ``admissible`` is True when every margin is ≥ 0.  The binding mode is the one of
-    smallest margin (the worst violation, or the closest approach when admissible):
-    ``clause`` ("a" or "b"; None if the grid has no eigenvalue), ``margin`` = bound −
-    Re λ (1/s, negative when violated), ``bound`` the limit that applied (1/s),
-    ``eigenvalue`` (1/s), ``omega`` = |Im λ| (rad/s), ``model_index``, ``roll_deg``,
-    ``speed`` (m/s).  ``margin_a`` and ``margin_b`` are the smallest margins of each
-    clause over the grid (inf if no mode falls under it).
+    The binding mode is the one of smallest margin (the worst violation, or the closest
+    approach when admissible).
+
+    Attributes
+    ----------
+    admissible : bool
+        True when every margin is ≥ 0 (alias :attr:`stable`).
+    clause : str or None
+        The binding mode's clause, ``"a"`` or ``"b"``; None if the grid has no eigenvalue.
+    margin : float
+        Its margin, bound − Re λ (1/s, negative when violated).
+    bound : float
+        The limit on Re λ that applied to it (1/s).
+    eigenvalue : complex
+        Its eigenvalue (1/s).
+    omega : float
+        |Im λ| (rad/s).
+    model_index : int
+        Index of its model (trim) in the grid.
+    roll_deg : float
+        Roll angle of that trim (deg).
+    speed : float
+        Speed of that trim (m/s).
+    margin_a, margin_b : float
+        Smallest margin of each clause over the grid (1/s; inf if no mode falls under it).
+    rule : StabilityRule, optional
+        The rule's settings the verdict was judged by (σ, τ, the 1 rad/s split).
     """
 
     admissible: bool

@@ -251,6 +251,13 @@ class Biquadratic:
     k = a2/d2, ω1 = √(a0/a2), ω2 = √(d0/d2), ζ1 = a1/(2√(a0 a2)), ζ2 = d1/(2√(d0 d2)),
     i.e. Y = k (s² + 2ζ1ω1 s + ω1²)/(s² + 2ζ2ω2 s + ω2²).  PR iff
     ζ1 ζ2 ≥ (ω1 − ω2)²/(4 ω1 ω2) (the biquadratic PR test, ``docs/problem.md``).
+
+    Attributes
+    ----------
+    a2, a1, a0 : float
+        Numerator coefficients, highest power first (Y in N·m·s/rad).
+    d2, d1, d0 : float
+        Denominator coefficients, highest power first.
     """
 
     a2: float

@@ -162,7 +162,18 @@ class Network:
 
 # ------------------------------------------------------------------------------------
 class SeriesParallelNetwork(Network):
-    """A network given by a series-parallel expression tree."""
+    """A network given by a series-parallel expression tree.
+
+    Parameters
+    ----------
+    root : Element or Series or Parallel
+        The tree (see :func:`synth.networks.parse` for the text form ``s(k,p(c,b))``).
+
+    Raises
+    ------
+    NetworkParseError
+        Two elements share a name.
+    """
 
     def __init__(self, root: T.Node):
         self.root = root
@@ -294,8 +305,19 @@ def _series_poly(parts: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray
 class GraphNetwork(Network):
     """A two-terminal network on a networkx MultiGraph.
 
-    Edges carry an ``element`` attribute (:class:`~synth.networks.tree.Element`) and are
-    keyed by element name.  ``terminals`` is the pair of terminal nodes.
+    Parameters
+    ----------
+    graph : networkx.MultiGraph
+        Edges carry an ``element`` attribute (:class:`~synth.networks.tree.Element`) and
+        are keyed by element name.
+    terminals : tuple
+        The pair of terminal nodes.
+
+    Raises
+    ------
+    NetworkParseError
+        Terminals not two distinct nodes of the graph, a self-loop, or two elements
+        sharing a name.
     """
 
     def __init__(self, graph: nx.MultiGraph, terminals: tuple):

@@ -22,7 +22,15 @@ from synth.networks.elements import Kind
 
 @dataclass(frozen=True)
 class Element:
-    """One spring, damper or inerter; ``name`` is its parameter name (e.g. ``"c2"``)."""
+    """One spring, damper or inerter.
+
+    Attributes
+    ----------
+    kind : Kind
+        Spring (value in N·m/rad), damper (N·m·s/rad) or inerter (kg·m²).
+    name : str
+        Its parameter name, e.g. ``"c2"``.
+    """
 
     kind: Kind
     name: str
@@ -33,7 +41,13 @@ class Element:
 
 @dataclass(frozen=True)
 class Series:
-    """Elements or sub-networks in series (admittances combine like conductances)."""
+    """Elements or sub-networks in series (admittances combine like conductances).
+
+    Attributes
+    ----------
+    children : tuple of Element, Series or Parallel
+        The parts in series, at least two in a canonical tree.
+    """
 
     children: tuple["Node", ...]
 
@@ -43,7 +57,13 @@ class Series:
 
 @dataclass(frozen=True)
 class Parallel:
-    """Elements or sub-networks in parallel (admittances add)."""
+    """Elements or sub-networks in parallel (admittances add).
+
+    Attributes
+    ----------
+    children : tuple of Element, Series or Parallel
+        The parts in parallel, at least two in a canonical tree.
+    """
 
     children: tuple["Node", ...]
 

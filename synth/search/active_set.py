@@ -35,7 +35,7 @@ from synth.design.stability_rule import StabilityRule
 from synth.lti import FrequencyResponseSet, ModelGrid
 from synth.networks import Network
 from synth.search.compiled import fast_target
-from synth.search.methods import optimize_sqp, outcome_from_result
+from synth.search import methods
 
 #: Random candidates screened by J_f per random start kept (as the full SQP does).
 POOL_PER_START = 16
@@ -276,7 +276,7 @@ def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyRe
     """
     problem = problem if problem is not None else as_problem(grid, fr)
     if criterion != "Jf":
-        return optimize_sqp(subject, grid, fr, criterion=criterion, seed=seed,
+        return methods.optimize_sqp(subject, grid, fr, criterion=criterion, seed=seed,
                             n_starts=n_starts, max_iter=max_iter, problem=problem)
     t_begin = time.perf_counter()
     exact = design_target(subject)
@@ -402,16 +402,16 @@ def _result(fam: _Family, exact: Parameterisation, best: tuple[float, np.ndarray
         z = fam.target.z_from(records[0]["params"]) if records else None
         d = {"J": None, "stable": False, "starts": records, "elapsed_s": elapsed,
              "params": fam.target.params(z) if z is not None else {}, "worst": {}}
-        return outcome_from_result(d | detail, method="sqp-active-set")
+        return methods.outcome_from_result(d | detail, method="sqp-active-set")
     verified, rejected = _exactly_verified(fam, exact, best[1], records)
     if rejected:
         detail["exact_rejected"] = rejected
     if verified is None:
         d = {"J": None, "stable": False, "starts": records, "elapsed_s": elapsed,
              "params": fam.target.params(best[1]), "worst": {}}
-        return outcome_from_result(d | detail, method="sqp-active-set")
+        return methods.outcome_from_result(d | detail, method="sqp-active-set")
     z, num, den, ev = verified
     d = {"network": fam.target.label, "criterion": "Jf", "params": fam.target.params(z),
          "J": float(ev.J), "worst": dict(ev.worst), "stable": True, "starts": records,
          "elapsed_s": elapsed, "admittance": {"num": num.tolist(), "den": den.tolist()}}
-    return outcome_from_result(d | detail, method="sqp-active-set")
+    return methods.outcome_from_result(d | detail, method="sqp-active-set")

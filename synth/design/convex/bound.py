@@ -48,7 +48,21 @@ DIRECT = {"sqp": None, "network_optima": (), "restarts": 1, "keep": 1,
 
 @dataclass(frozen=True)
 class OrderCurve:
-    """Results per order (``points[i]`` a ConvexResult.to_dict() with "order")."""
+    """The order-n curve: the convex method's best J_f per order.
+
+    Attributes
+    ----------
+    points : list[dict]
+        Per order, a :meth:`ConvexResult.to_dict` with ``"order"`` (upper bounds of the
+        order's best J_f, dimensionless).
+    saturates_at : int or None
+        The first order whose successor improves J_f by less than the saturation tolerance
+        (None if the curve does not saturate over the orders run).
+    time_s : float
+        Wall time of the whole curve (s).
+    notes : list[str], optional
+        Notes on the run (the best pure damper at degree 0, the chain designs).
+    """
 
     points: list[dict]
     saturates_at: int | None

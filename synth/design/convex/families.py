@@ -48,7 +48,13 @@ def _none(m: int) -> Rows:
 class DesignFamily:
     """A searched set of admittances N/D with deg N, deg D ≤ ``degree``.
 
-    ``name``: "PR" (all positive-real functions of the degree) or a network name.
+    Attributes
+    ----------
+    name : str
+        ``"PR"`` (all positive-real functions of the degree) or a network name
+        (``"SC-2"`` … ``"SC-4"``, fixed structures).
+    degree : int
+        The largest degree of N and D (the McMillan degree bound).
     """
 
     name: str
@@ -173,14 +179,46 @@ Family = DesignFamily
 
 
 def pr_family(degree: int) -> DesignFamily:
-    """All PR admittances N/D with deg N, deg D ≤ ``degree`` (McMillan degree ≤ degree)."""
+    """All PR admittances N/D with deg N, deg D ≤ ``degree`` (McMillan degree ≤ degree).
+
+    Parameters
+    ----------
+    degree : int
+        The order, 0 … 12.
+
+    Returns
+    -------
+    DesignFamily
+        The family ``("PR", degree)``.
+
+    Raises
+    ------
+    ParameterError
+        A degree outside 0 … 12 or not an integer.
+    """
     if not (isinstance(degree, int) and 0 <= degree <= 12):
         raise ParameterError(f"order must be an integer in 0 … 12, got {degree!r}")
     return DesignFamily("PR", degree)
 
 
 def network_family(name: str) -> DesignFamily:
-    """The fixed-structure family of SC-2, SC-3 or SC-4 (degree 2)."""
+    """The fixed-structure family of SC-2, SC-3 or SC-4 (degree 2).
+
+    Parameters
+    ----------
+    name : str
+        ``"SC-2"``, ``"SC-3"`` or ``"SC-4"`` (also ``"sc3"``, ``"SC_3"``).
+
+    Returns
+    -------
+    DesignFamily
+        The family, of degree 2.
+
+    Raises
+    ------
+    ParameterError
+        Any other name.
+    """
     key = name.strip().upper().replace("_", "-")
     if key.startswith("SC") and not key.startswith("SC-"):
         key = "SC-" + key[2:]

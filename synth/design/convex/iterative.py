@@ -40,24 +40,66 @@ PR_BALANCES = ("admittance", "unit")
 class ConvexSettings:
     """Tuning of the iterative method (the defaults produce every reported result).
 
-    ``steps``: "joint" or "alternate" (see the module docstring).  ``stability_margin`` ε:
-    Re(ψ/ψ_k) ≥ ε and Re(D/D_k) ≥ ε on the stability grid (dimensionless; a guard against
-    grazing the axis, not a robustness margin).  ``stability_band``: (ω_min, ω_max, count)
-    of the log-spaced stability grid in rad/s, wide around every oscillatory mode of a
-    motorcycle.  It starts at 0.7 rad/s, below the 1 rad/s under which modes are exempt
-    from the stability criterion (:data:`synth.design.criteria.OSCILLATORY_THRESHOLD`):
-    an admittance with a pole at s = 0 (a parallel spring, d₀ = 0 — SQP's SC-5 optimum
-    on the shipped plant) puts a closed-loop root at the origin, so ψ_k ≈ 0 on the lowest
-    frequencies and their rows Re(ψ/ψ_k) ≥ ε freeze d₀ (on that start, from 0.3 rad/s:
-    33 steps to J_f 24.086; from 0.7 rad/s: 14 steps to 24.090); the rows protect no mode
-    the criterion counts there, and every iterate is checked by eigenvalues anyway.
-    ``pr_balance``: λ of the joint step's PR inner approximation (see the module
-    docstring): "admittance" (|Y_k| over the band, default) or "unit" (λ = 1).
-    ``trust_radius`` ρ: initial ‖Δx‖_∞/‖x_k‖_∞.  Multi-start (see
-    :func:`synth.design.convex.optimize_convex`): every start runs ``screen_steps`` steps,
-    the ``keep`` best continue to convergence.  ``feasibility_tol``: violation of a
-    linearised row (row values are O(1)) tolerated after constraint generation, about the
-    solver's accuracy; the true J_f is re-evaluated before acceptance anyway.
+    The choice of ``stability_band`` is explained in ``docs/design_notes.md``, "The convex
+    method: one step and one run".
+
+    Attributes
+    ----------
+    steps : str
+        ``"joint"`` (default) or ``"alternate"`` (Y and 1/Y steps in turn).
+    max_steps : int
+        Most steps of one run.
+    rel_tol : float
+        A run stops when J_f improved by less than this fraction over ``patience`` steps.
+    patience : int
+        Steps over which ``rel_tol`` is judged.
+    time_limit : float
+        Wall time after which a run stops (s).
+    stability_margin : float
+        ε of the stability rows Re(ψ/ψ_k) ≥ ε and Re(D/D_k) ≥ ε (dimensionless; a guard
+        against grazing the axis, not a robustness margin).
+    stability_band : (float, float, int)
+        (ω_min, ω_max, count) of the log-spaced stability grid on the imaginary axis
+        (rad/s), wide around every oscillatory mode of a motorcycle; it starts at 0.7 rad/s,
+        below the rule's 1 rad/s split.
+    slow_band : (float, float, int)
+        (ω_min, ω_max, count) of the points on clause (b)'s shifted lines s = β_m + jω
+        (rad/s; ω = 0 is added).
+    trust_radius : float
+        Initial trust radius ρ, ‖Δx‖_∞/‖x_k‖_∞ (dimensionless).
+    max_trust_radius : float
+        Largest trust radius (dimensionless).
+    min_trust_radius : float
+        Smallest trust radius (dimensionless).
+    capacity : int
+        Performance rows the compiled convex problem holds (constraint generation adds up
+        to this many).
+    stability_capacity : int
+        Stability rows it holds.
+    initial_active : int
+        Performance rows active at each step's start (the worst; half as many stability
+        rows).
+    add_per_round : int
+        Most violated performance rows added per constraint-generation round (half as many
+        stability rows).
+    max_rounds : int
+        Most constraint-generation rounds per step.
+    feasibility_tol : float
+        Violation of a linearised row (row values are O(1)) tolerated after constraint
+        generation, about the solver's accuracy; the true J_f is re-evaluated before
+        acceptance anyway.
+    max_halvings : int
+        Most halvings of the step fraction α in the line search.
+    tau_max : float
+        Upper bound of the step's improvement variable τ (dimensionless).
+    screen_steps : int
+        Multi-start (:func:`synth.design.convex.optimize_convex`): every start runs this
+        many steps first.
+    keep : int
+        Multi-start: the best this many starts continue to convergence.
+    pr_balance : str
+        λ of the joint step's PR inner approximation: ``"admittance"`` (|Y_k| over the
+        band, default) or ``"unit"`` (λ = 1).
     """
 
     steps: str = "joint"
@@ -93,9 +135,27 @@ class ConvexSettings:
 
 @dataclass(frozen=True)
 class StepRecord:
-    """One step: ``kind`` ("joint", "Y" or "1/Y"), J_f after it, the solver time (s, summed
-    over the constraint-generation ``rounds``), active performance / stability rows at the
-    end, the accepted step fraction ``alpha`` (0: rejected) and the trust radius after it."""
+    """One step of the convex method.
+
+    Attributes
+    ----------
+    kind : str
+        ``"joint"``, ``"Y"`` or ``"1/Y"``.
+    J : float
+        J_f after the step (dimensionless).
+    solve_s : float
+        Solver time (s), summed over the constraint-generation rounds.
+    rounds : int
+        Constraint-generation rounds of the step.
+    active : int
+        Active performance rows at the end.
+    active_stability : int
+        Active stability rows at the end.
+    alpha : float
+        The accepted step fraction (0: rejected).
+    trust_radius : float
+        The trust radius after the step (dimensionless).
+    """
 
     kind: str
     J: float

@@ -57,11 +57,29 @@ def controllable_realisation(fixed: np.ndarray) -> tuple[np.ndarray, np.ndarray,
 def pr_constraints_kyp(fixed: np.ndarray, variable: cp.Expression,
                        margin: cp.Expression | float = 0.0
                        ) -> tuple[list[cp.Constraint], cp.Variable]:
-    """KYP constraints ``Re V(jω)/F(jω) ≥ margin`` ∀ω; returns ``(constraints, P)``.
+    """KYP constraints ``Re V(jω)/F(jω) ≥ margin`` for all ω.
 
-    ``fixed``: F (highest power first, degree n = len(variable) − 1 exactly, strictly
-    Hurwitz for the equivalence to hold).  ``variable``: V's n+1 coefficients, highest
-    power first (a cvxpy expression).  The scaling of F is absorbed: V/F = (V/f_n)/(F/f_n).
+    The scaling of F is absorbed: V/F = (V/f_n)/(F/f_n).
+
+    Parameters
+    ----------
+    fixed : numpy.ndarray
+        F, highest power first, of degree n = len(variable) − 1 exactly and strictly
+        Hurwitz (for the equivalence to hold).
+    variable : cvxpy.Expression
+        V's n + 1 coefficients, highest power first.
+    margin : cvxpy.Expression or float, optional
+        The lower bound of Re V/F (0: positive-real).
+
+    Returns
+    -------
+    (list of cvxpy.Constraint, cvxpy.Variable)
+        The LMI constraint and its symmetric matrix P.
+
+    Raises
+    ------
+    ParameterError
+        ``variable`` without n + 1 coefficients.
     """
     A, B, f = controllable_realisation(fixed)
     lead = float(np.asarray(fixed, dtype=float)[0])
@@ -80,9 +98,28 @@ def pr_constraints_kyp(fixed: np.ndarray, variable: cp.Expression,
 
 
 def min_real_part_kyp(num: np.ndarray, den: np.ndarray) -> float:
-    """min over ω of Re N(jω)/D(jω) by the KYP LMI (deg N ≤ deg D, D strictly Hurwitz).
+    """min over ω of Re N(jω)/D(jω) by the KYP LMI.
 
     The data are balanced first (:func:`synth.design.convex.sos.balance`).
+
+    Parameters
+    ----------
+    num : numpy.ndarray
+        N, highest power first, deg N ≤ deg D (an admittance in N·m·s/rad).
+    den : numpy.ndarray
+        D, highest power first, strictly Hurwitz.
+
+    Returns
+    -------
+    float
+        The minimum real part (the units of N/D).
+
+    Raises
+    ------
+    ParameterError
+        deg N > deg D.
+    InfeasibleError
+        The SDP did not solve to optimality.
     """
     num = np.asarray(num, dtype=float)
     den = np.asarray(den, dtype=float)

@@ -43,12 +43,34 @@ __all__ = ["ConvexResult", "DamperScan", "optimize_convex", "damper_scan", "best
 
 @dataclass(frozen=True)
 class ConvexResult:
-    """Best design found by the convex method (physical coefficients, highest power first).
+    """Best design found by the convex method.
 
-    ``J``, ``worst`` (roll_deg, speed, omega), ``stable``: from the criteria module.
-    ``params``: element values for a fixed-structure family, else None.  ``starts``: per
-    start {"J_start", "J", "steps", "time_s", "stop"}; ``steps``: the step log of the best
-    run (solve time and active rows per step).
+    Attributes
+    ----------
+    network : str
+        The design family: ``"SC-2"`` … ``"SC-4"``, ``"SC-5"`` (PR degree 2) or
+        ``"PR degree n"``.
+    numerator : numpy.ndarray
+        Physical admittance numerator coefficients, highest power first (Y in N·m·s/rad).
+    denominator : numpy.ndarray
+        Denominator coefficients, highest power first.
+    J : float
+        J_f from the criteria module (dimensionless).
+    worst : dict
+        Where J_f is attained: ``{"roll_deg", "speed", "omega"}`` (deg, m/s, rad/s).
+    stable : bool
+        The stability rule's verdict from the criteria module.
+    params : dict[str, float] or None
+        Element values (k N·m/rad, c N·m·s/rad, b kg·m²) for a fixed-structure family,
+        else None.
+    starts : list[dict]
+        Per start: ``{"J_start", "J", "steps", "time_s", "stop"}``.
+    steps : list[StepRecord]
+        The step log of the best run.
+    time_s : float
+        Wall time of the whole method (s).
+    detail : dict, optional
+        Further information (the SQP comparison, the damper scan, …).
     """
 
     network: str
@@ -128,10 +150,22 @@ def family_for(network: Any = None, order: int | None = None) -> DesignFamily:
 
 @dataclass(frozen=True)
 class DamperScan:
-    """Outcome of the pure-damper scan: the best stabilising damper ``c`` (N·m·s/rad) and
-    its J_f, or — if none stabilises — ``stable`` False, ``c`` the least unstable damper
-    (a natural size for other starts) and ``J`` inf.  ``tried``: dampers checked, over
-    ``c_range`` (N·m·s/rad)."""
+    """Outcome of the pure-damper scan.
+
+    Attributes
+    ----------
+    c : float
+        The best stabilising damper (N·m·s/rad), or, if none stabilises, the least unstable
+        one (a natural size for other starts).
+    J : float
+        Its J_f (dimensionless; inf if no damper stabilises).
+    stable : bool
+        Whether a scanned damper satisfies the stability rule.
+    tried : int
+        Dampers checked.
+    c_range : (float, float)
+        The scanned range of dampers (N·m·s/rad).
+    """
 
     c: float
     J: float

@@ -93,12 +93,27 @@ def pr_constraints_sos(fixed: np.ndarray | cp.Parameter, variable: cp.Expression
                        ) -> tuple[list[cp.Constraint], cp.Variable]:
     """Constraints ``q(ω) ≥ margin·|F(jω)|²`` for all ω, i.e. Re V(jω)/F(jω) ≥ margin.
 
-    ``variable``: coefficients (highest power first) of the free polynomial V (the
-    numerator in an admittance step, the denominator in an impedance step).  ``fixed``:
-    the other polynomial F, highest power first, as a numpy array; or a cvxpy Parameter
-    holding ``even_part_matrix(F, len(variable))`` (shape ``(2n+1, len(variable))``),
-    which keeps a problem solved in a loop DPP.  ``margin`` (None: 0) needs F as an array.
-    Returns ``(constraints, Gram matrix)``.
+    Parameters
+    ----------
+    fixed : numpy.ndarray or cvxpy.Parameter
+        The other polynomial F, highest power first, as an array; or a Parameter holding
+        ``even_part_matrix(F, len(variable))`` (shape ``(2n+1, len(variable))``), which
+        keeps a problem solved in a loop DPP.
+    variable : cvxpy.Expression
+        Coefficients (highest power first) of the free polynomial V (the numerator in an
+        admittance step, the denominator in an impedance step).
+    margin : cvxpy.Expression, optional
+        The lower bound of Re V/F (None: 0); needs F as an array.
+
+    Returns
+    -------
+    (list of cvxpy.Constraint, cvxpy.Variable)
+        The constraints and the Gram matrix.
+
+    Raises
+    ------
+    ParameterError
+        A margin with F given as a Parameter.
     """
     n_var = variable.shape[0]
     if isinstance(fixed, cp.Parameter):
@@ -125,9 +140,28 @@ def min_real_part_sos(num: np.ndarray, den: np.ndarray) -> float:
     """min over ω of Re N(jω)/D(jω) by the SOS LMI (a cross-check of the exact test).
 
     Maximises t subject to q(ω) − t|D(jω)|² being a sum of squares, on balanced data
-    (:func:`balance`).  Requires
-    deg N ≤ deg D (otherwise Re Y is unbounded or the SDP has no maximiser).  Exact up to
-    the SDP solver's accuracy (Clarabel, relative gap ~1e-8).
+    (:func:`balance`).  Exact up to the SDP solver's accuracy (Clarabel, relative gap
+    ~1e-8).
+
+    Parameters
+    ----------
+    num : numpy.ndarray
+        N, highest power first; deg N ≤ deg D (otherwise Re Y is unbounded or the SDP has
+        no maximiser; pad with zeros).
+    den : numpy.ndarray
+        D, highest power first.
+
+    Returns
+    -------
+    float
+        The minimum real part (the units of N/D, e.g. N·m·s/rad for an admittance).
+
+    Raises
+    ------
+    ParameterError
+        deg N > deg D.
+    InfeasibleError
+        The SDP did not solve to optimality.
     """
     num = np.asarray(num, dtype=float)
     den = np.asarray(den, dtype=float)
