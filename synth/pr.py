@@ -52,14 +52,25 @@ Coefficients = Sequence[float] | np.ndarray
 class PRResult:
     """Verdict of a positive-real test.
 
-    ``positive_real``: the verdict.  ``reason``: one sentence naming the binding
-    condition.  ``margin``: signed, scale-free slack in [-1, 1] (> 0 strictly PR, ~0 on the
-    boundary, < 0 violated; PR iff ``margin >= -details["tolerance"]``, normally rtol).
-    ``failed``: names of the violated conditions.  ``binding``: name of the condition
-    attaining the margin.  ``omega_min``:
-    frequency (rad/s) where ``Re Y/|Y|`` is smallest (``inf`` for the limit ω -> ∞, ``None``
-    if not computed).  ``details``: diagnostic data (poles, zeros, residues, roots of E,
-    slacks of all conditions).
+    Attributes
+    ----------
+    positive_real : bool
+        The verdict (also the object's truth value).
+    reason : str
+        One sentence naming the binding condition.
+    margin : float
+        Signed, scale-free slack in [-1, 1] (dimensionless): > 0 strictly PR, ~0 on the
+        boundary, < 0 violated; PR iff ``margin >= -details["tolerance"]`` (normally rtol).
+    failed : tuple[str, ...], optional
+        Names of the violated conditions.
+    binding : str, optional
+        Name of the condition attaining the margin.
+    omega_min : float or None, optional
+        Frequency (rad/s) where ``Re Y/|Y|`` is smallest (``inf`` for the limit ω → ∞,
+        None if not computed).
+    details : dict, optional
+        Diagnostic data (poles, zeros, residues, roots of E, slacks of all conditions, the
+        tolerance).
     """
 
     positive_real: bool

@@ -22,13 +22,9 @@ PUBLIC = ("synth.networks", "synth.pr", "synth.poly", "synth.netlist", "synth.lt
           "synth.plant", "synth.design", "synth.design.convex", "synth.realize",
           "synth.search", "synth.paper", "topologies")
 
-#: Public names whose parameters are not documented yet (package.name): the plant's (its
-#: files belong to the recalibration this round), SQP's (being refactored), and the
-#: result and settings dataclasses.
+#: Public names whose parameters are not documented yet (package.name): the plant's only
+#: (its files belong to the recalibration this round).
 PENDING = {
-    "synth.paper.PaperResult",
-    "synth.paper.PaperSettings",
-    "synth.paper.settings_for",
     "synth.plant.LinearTyre",
     "synth.plant.MagicFormulaMC",
     "synth.plant.Mode",
@@ -45,14 +41,6 @@ PENDING = {
     "synth.plant.load_parameters",
     "synth.plant.mirror",
     "synth.plant.paper_grid",
-    "synth.pr.PRResult",
-    "synth.realize.Realisation",
-    "synth.realize.Realization",
-    "synth.search.ResultRecord",
-    "synth.search.ResultStore",
-    "synth.search.Scope",
-    "synth.search.SearchSpec",
-    "synth.search.SearchSummary",
 }
 
 

@@ -36,7 +36,23 @@ PLAN = ("model", "plant", "hand", "optimised", "robustness", "convex", "search",
 
 @dataclass(frozen=True)
 class PaperResult:
-    """Where the report went, how long each section took, which sections failed."""
+    """Where the report went, how long each section took, which sections failed.
+
+    Attributes
+    ----------
+    output : pathlib.Path
+        The report's directory (``report.md`` in it).
+    seconds : dict[str, float]
+        Wall time of each section (s).
+    errors : dict[str, str]
+        Section → error message, for the sections that failed.
+    total_s : float
+        Wall time of the whole report (s).
+    cpu_seconds : dict[str, float], optional
+        CPU time of each section (s).
+    load : dict[str, float], optional
+        The machine's 1-minute load average at the end of each section.
+    """
 
     output: Path
     seconds: dict[str, float]

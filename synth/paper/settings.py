@@ -17,11 +17,30 @@ MODES = ("full", "quick", "tiny")
 class PaperSettings:
     """Work per section.
 
-    ``sqp_random_starts``/``sqp_max_iter``: SQP multi-start (besides the hand start);
-    ``convex_restarts``: generated convex starts beyond the damper start;
-    ``orders``: McMillan degrees of the order-n curve; ``search_max_elements``,
-    ``search_starts``: the topology search; ``range_rtol``: relative tolerance of the
-    Table 5 boundaries; ``search_jobs``: worker processes; ``dpi``: PNG resolution.
+    Attributes
+    ----------
+    mode : str
+        ``"full"``, ``"quick"`` or ``"tiny"``.
+    sqp_random_starts : int
+        SQP's random starts (besides the hand start).
+    sqp_max_iter : int
+        SQP's iterations per solve.
+    convex_restarts : int
+        Generated convex starts beyond the damper start.
+    orders : tuple[int, ...]
+        McMillan degrees of the order-n curve.
+    search_max_elements : int
+        Largest element count of the topology search.
+    search_starts : int
+        Random starts per network of the topology search.
+    range_rtol : float
+        Relative tolerance of the Table 5 boundaries.
+    search_jobs : int, optional
+        Worker processes of the search.
+    dpi : int, optional
+        PNG resolution of the figures (dots per inch).
+    seed : int, optional
+        The seed of every random start.
     """
 
     mode: str
@@ -43,7 +62,25 @@ class PaperSettings:
 
 
 def settings_for(mode: str, jobs: int = 2) -> PaperSettings:
-    """The settings of a mode ("full", "quick" or "tiny")."""
+    """The settings of a mode.
+
+    Parameters
+    ----------
+    mode : str
+        ``"full"``, ``"quick"`` or ``"tiny"``.
+    jobs : int, optional
+        Worker processes of the search (``"tiny"`` always uses 1).
+
+    Returns
+    -------
+    PaperSettings
+        The mode's settings.
+
+    Raises
+    ------
+    ValueError
+        An unknown mode.
+    """
     if mode == "full":
         return PaperSettings("full", sqp_random_starts=4, sqp_max_iter=100, convex_restarts=5,
                              orders=(1, 2, 3, 4, 5, 6), search_max_elements=5, search_starts=4,

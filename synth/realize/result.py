@@ -96,9 +96,43 @@ def flywheel_note(name: str, b: float, j: float = FLYWHEEL_J) -> str:
 class Realization:
     """A network that realises a target admittance, with its check.
 
-    ``network`` is ``None`` only for a Brune realisation that needs an ideal transformer
-    (a lever): then ``needs_transformer`` is True and ``spice`` / ``description`` describe
-    it with coupled inductors.  Values: k N·m/rad, c N·m·s/rad, b kg·m².
+    ``network`` is None only for a Brune realisation that needs an ideal transformer (a
+    lever): then ``needs_transformer`` is True and ``spice`` / ``description`` describe it
+    with coupled inductors.
+
+    Attributes
+    ----------
+    network : Network or None
+        The realising spring–damper–inerter network.
+    values : dict[str, float]
+        Element values by name: k in N·m/rad, c in N·m·s/rad, b in kg·m².
+    method : str
+        The realisation method that produced it (e.g. ``"catalogue"``, ``"bott-duffin"``).
+    verification_error : float
+        Largest relative error |Y_net − Y|/|Y| of the network's own response against the
+        target over the verification frequencies (dimensionless).
+    target : (numpy.ndarray, numpy.ndarray)
+        The realised target (num, den), highest power first (Y in N·m·s/rad).
+    needs_transformer : bool, optional
+        True for a Brune realisation with ideal transformers.
+    notes : list[str], optional
+        Notes of the methods tried and the steps taken.
+    description : str, optional
+        A text description (the Brune sections when there is no network).
+    spice_text : str, optional
+        The SPICE subcircuit when it cannot be written from ``network`` (Brune with
+        transformers).
+    transformer_elements : int, optional
+        Reactive elements inside Brune transformer sections.
+    reduction : ReducedTarget, optional
+        Set when a reduced target was realised (``realize(..., reduce=TOL)`` removed
+        something, :class:`synth.realize.reduce.ReducedTarget`): its ``original`` is the
+        caller's target, and ``target`` is then the reduced one.
+    original_error_band : float, optional
+        With ``reduction``: the network's largest relative error against the original
+        target over the reduction band.
+    original_error : float, optional
+        With ``reduction``: the same over the original's own verification frequencies.
     """
 
     network: Network | None

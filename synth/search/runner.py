@@ -72,9 +72,42 @@ class FamilyLike(Protocol):
 class SearchSpec:
     """What to enumerate and how to optimise each topology.
 
-    ``kinds`` is a string of element letters (``"kcb"``); ``max_reactive`` bounds
-    springs + inerters; ``n_starts`` random starts per topology (plus the optimiser's
-    own deterministic ones); ``seed`` is the base from which per-topology seeds derive.
+    Attributes
+    ----------
+    max_elements : int
+        Largest element count (≥ 1).
+    series_parallel_only : bool, optional
+        Only series-parallel networks (no bridges).
+    irreducible : bool, optional
+        Only irreducible networks (no two like elements directly in series or parallel).
+    kinds : str, optional
+        Element letters allowed, from ``"kcb"``.
+    max_reactive : int, optional
+        Most springs + inerters.
+    criterion : str, optional
+        ``"Jf"`` or ``"Jt"``.
+    method : str, optional
+        A built-in optimiser: ``"sqp"`` (the active-set J_f optimiser) or ``"sqp-full"``.
+    n_starts : int, optional
+        Random starts per topology (≥ 0), besides the optimiser's deterministic ones.
+    max_iter : int, optional
+        SLSQP iterations per solve (≥ 1).
+    seed : int, optional
+        The base from which per-topology seeds derive.
+    references : bool, optional
+        Also optimise the references SC-1 … SC-5 and the order-n curve.
+    optimizer : str, optional
+        A custom optimiser ``"package.module:function"`` instead of ``method``.
+    order_curve : int, optional
+        Largest McMillan degree of the order-n references (default min(max_elements, 4);
+        J_f with the built-in methods only).
+    parent_starts : bool, optional
+        Start each family also from its parent families' stored optima.
+
+    Raises
+    ------
+    SearchError
+        An out-of-range value, or an enumeration that cannot finish.
     """
 
     max_elements: int
@@ -148,7 +181,37 @@ class SearchSpec:
 
 @dataclass
 class SearchSummary:
-    """What a run did; ``best`` holds the top search results of the scope."""
+    """What a run did.
+
+    Attributes
+    ----------
+    store : str
+        The result store's path.
+    scope : Scope
+        The scope the results were stored under.
+    engine : str
+        The engine (``"serial"``, ``"local"``, ``"dask"``).
+    workers : int
+        Its workers.
+    planned : int
+        Tasks in the plan.
+    already_done : int
+        Tasks found stored at the start.
+    computed : int, optional
+        Tasks computed in this run.
+    failed : int, optional
+        Tasks whose optimiser raised.
+    unstable : int, optional
+        Tasks without a stable design.
+    interrupted : bool, optional
+        Whether the run was interrupted before the plan was done.
+    elapsed_s : float, optional
+        Wall time of the run (s).
+    best : list[dict], optional
+        The top search results of the scope.
+    references : dict[str, float or None], optional
+        The references' J (None where no stable design was found).
+    """
 
     store: str
     scope: Scope

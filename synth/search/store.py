@@ -171,7 +171,18 @@ class StoreLock:
 
 @dataclass(frozen=True)
 class Scope:
-    """What results are comparable: same plant, same criterion, same optimiser settings."""
+    """What results are comparable: same plant, same criterion, same optimiser settings.
+
+    Attributes
+    ----------
+    plant_version : str
+        The plant grid's version (model version and parameter hash).
+    criterion : str
+        ``"Jt"`` or ``"Jf"``.
+    settings_key : str
+        Hash of every setting that changes a result (package version, optimiser, starts,
+        iterations, seed, frequencies, parent starts, the stability rule's settings).
+    """
 
     plant_version: str
     criterion: str
@@ -182,10 +193,39 @@ class Scope:
 class ResultRecord:
     """One optimised topology (or reference network) as stored.
 
-    ``J`` is ``None`` when the optimisation failed; ``status`` is ``"ok"`` (stable
-    optimum), ``"unstable"`` (no start reached a stable design) or ``"failed"``
-    (the optimiser raised; ``detail["error"]`` says why).  ``params`` maps element names
-    to values (N·m/rad, N·m·s/rad, kg·m²); ``worst`` describes the limiting trim.
+    Attributes
+    ----------
+    family_key : str
+        The admittance family's key (or the reference's task key).
+    role : str
+        ``"search"`` (a family of the enumeration) or ``"reference"`` (SC-1 … SC-5, the
+        order-n references).
+    network : str
+        The network optimised, in the grammar ``s(...)``/``p(...)`` (or a placeholder for
+        a reference with no network, such as SC-5).
+    element_count : int
+        Number of elements.
+    springs, dampers, inerters : int
+        Number of elements of each kind.
+    mcmillan_degree : int or None
+        The family's McMillan degree, if known.
+    status : str
+        ``"ok"`` (stable optimum), ``"unstable"`` (no start reached a stable design) or
+        ``"failed"`` (the optimiser raised; ``detail["error"]`` says why).
+    J : float or None
+        The criterion at the optimum (dimensionless; None when the optimisation failed).
+    params : dict[str, float]
+        Element values by name (k N·m/rad, c N·m·s/rad, b kg·m²).
+    worst : dict
+        The limiting trim: ``{"roll_deg", "speed", "omega"}`` (deg, m/s, rad/s).
+    seed : int
+        The task's seed of its random starts.
+    elapsed_s : float
+        Wall time of the task (s).
+    name : str, optional
+        The reference's name (``"SC-3"``, ``"order-2"``), or a search family's named twin.
+    detail : dict, optional
+        The optimiser's details (starts, method; timings under ``"timing"``).
     """
 
     family_key: str
@@ -226,11 +266,23 @@ _JSON_COLUMNS = ("params", "worst", "detail")
 class ResultStore:
     """A search-result database (see the module docstring); use as a context manager.
 
-    ``readonly=True`` (what reports use) opens an existing store with SQLite's
-    ``mode=ro``: nothing is written, the journal mode is left alone.  Writable opening
-    creates a new store where no file exists; an existing file is used only when it is a
-    synth store (:func:`check_store_file`): an empty, truncated, non-SQLite or foreign
-    SQLite file is refused with a :class:`StoreError` before anything is written to it.
+    Writable opening creates a new store where no file exists; an existing file is used
+    only when it is a synth store (:func:`check_store_file`): an empty, truncated,
+    non-SQLite or foreign SQLite file is refused with a :class:`StoreError` before anything
+    is written to it.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The SQLite file.
+    readonly : bool, optional
+        Open an existing store with SQLite's ``mode=ro`` (what reports use): nothing is
+        written, the journal mode is left alone.
+
+    Raises
+    ------
+    StoreError
+        The file cannot be opened, or is not a synth result store.
     """
 
     def __init__(self, path: str | Path, *, readonly: bool = False):
