@@ -167,7 +167,7 @@ def plain_sqp_row(grid, fr, size: str, quick: bool) -> dict:
     """Our SQP (active trims, analytic gradients) from SC-2's hand start against
     :func:`plain_slsqp` from the same start; both end points re-evaluated exactly."""
     from synth.design.criteria import evaluate_admittance
-    from synth.design.parameterisation import design_target, hand_start
+    from synth.design.parameterization import design_target, hand_start
 
     target = design_target("SC-2")
     z0 = target.z_from(hand_start(target)[1])

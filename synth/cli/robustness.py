@@ -10,7 +10,7 @@ from synth.calibration.parameter_set import parameters_of
 from synth.cli import add_json_flag
 from synth.cli._options import add_plant_argument
 from synth.design import robustness as R
-from synth.design.parameterisation import NOMINAL_DAMPER, design_target
+from synth.design.parameterization import NOMINAL_DAMPER, design_target
 from synth.design.plant_source import load_plant
 from synth.errors import ParameterError
 from synth.networks import parse_values

@@ -17,7 +17,7 @@ import numpy as np
 
 from synth.design.closed_loop import SteeringLoop, closed_loop_eigenvalues
 from synth.design.epigraph import OPTIMISER_SLACK, EpigraphProblem, solve_slsqp
-from synth.design.parameterisation import Parameterisation
+from synth.design.parameterization import Parameterization
 from synth.design.problem import DesignProblem
 from synth.design.stability_rule import confirm_slow_violations, model_margins
 
@@ -113,7 +113,7 @@ class GridCheck:
         return bool(np.all(self.margin >= 0))
 
 
-def check_grid(target: Parameterisation, design: DesignProblem, z: np.ndarray, *,
+def check_grid(target: Parameterization, design: DesignProblem, z: np.ndarray, *,
                stability: bool = True, trims: ActiveTrims | None = None) -> GridCheck:
     """J_m on every (trim, frequency) pair and the stability rule's margin of every trim.
 

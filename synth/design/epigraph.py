@@ -19,7 +19,7 @@ from scipy.optimize import minimize
 
 from synth.design.closed_loop import closed_loop_hessenberg, hessenberg_eigenvalues
 from synth.design.criteria import JT_THRESHOLD, CriterionResult, evaluate_admittance
-from synth.design.parameterisation import Parameterisation
+from synth.design.parameterization import Parameterization
 from synth.design.problem import DesignProblem
 from synth.design.stability_rule import DEFAULT_RULE, model_margins
 
@@ -55,7 +55,7 @@ class EpigraphProblem:
     eigendecomposition is needed.
     """
 
-    def __init__(self, target: Parameterisation, problem: DesignProblem, criterion: str):
+    def __init__(self, target: Parameterization, problem: DesignProblem, criterion: str):
         self.target, self.problem, self.criterion = target, problem, criterion
         self.grid, self.fr = problem.grid, problem.fr
         self.gamma, self.road, self.rule = problem.gamma, problem.road, problem.rule
@@ -281,7 +281,7 @@ def mode_vectors(M: np.ndarray, lam: np.ndarray) -> tuple[np.ndarray, np.ndarray
     return out[0], out[1]
 
 
-def evaluate_point(target: Parameterisation, z: np.ndarray, problem: DesignProblem,
+def evaluate_point(target: Parameterization, z: np.ndarray, problem: DesignProblem,
                    criterion: str) -> CriterionResult:
     """The criteria module's evaluation of ``target`` at ``z`` (every model, the rule)."""
     num, den = target.admittance(z)

@@ -17,7 +17,7 @@ import numpy as np
 from synth.design.active_trims import ActiveTrims, describe_sets, solve_on_active_trims
 from synth.design.criteria import CriterionResult, jf_from_response, stability
 from synth.design.epigraph import EpigraphProblem, evaluate_point, solve_slsqp, verify
-from synth.design.parameterisation import Parameterisation, hand_start
+from synth.design.parameterization import Parameterization, hand_start
 from synth.design.problem import DesignProblem
 from synth.errors import SynthError
 
@@ -254,7 +254,7 @@ def run_start(problem: EpigraphProblem, label: str, z0: np.ndarray, max_iter: in
         else final.stability.to_dict(), rounds=rounds)
 
 
-def jf_scores(target: Parameterisation, design: DesignProblem, cands: np.ndarray
+def jf_scores(target: Parameterization, design: DesignProblem, cands: np.ndarray
                ) -> tuple[np.ndarray, np.ndarray]:
     """(J_f of each candidate on all pairs, inf where Y is not finite; the candidates, those
     with a pole exactly on a design frequency nudged off it once)."""
@@ -276,7 +276,7 @@ def jf_scores(target: Parameterisation, design: DesignProblem, cands: np.ndarray
     return score, cands
 
 
-def screen_starts(target: Parameterisation, design: DesignProblem, criterion: str,
+def screen_starts(target: Parameterization, design: DesignProblem, criterion: str,
                   rng: np.random.Generator, n_random: int, *, spread: float = 10.0,
                   pool_size: int | None = None, include_hand: bool = False,
                   prefer_stable: bool = True) -> list[tuple[str, np.ndarray, float]]:
@@ -284,14 +284,14 @@ def screen_starts(target: Parameterisation, design: DesignProblem, criterion: st
 
     Parameters
     ----------
-    target : Parameterisation
+    target : Parameterization
         The network's variables.
     design : DesignProblem
         The plant (J_f needs its frequency responses).
     criterion : {"Jf", "Jt"}
         How the pool is ranked: J_f batched (no eigenvalues), J_t by its eigenvalues.
     rng : numpy.random.Generator
-        Source of the pool (:meth:`Parameterisation.random_starts`).
+        Source of the pool (:meth:`Parameterization.random_starts`).
     n_random : int
         Random starts kept.
     spread : float

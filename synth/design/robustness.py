@@ -32,7 +32,7 @@ from synth.design.closed_loop import closed_loop_eigenvalues
 from synth.design.criteria import stability_from_eigenvalues
 from synth.design.problem import DesignProblem, as_problem
 from synth.design.stability_rule import DEFAULT_RULE, StabilityRule, StabilityVerdict
-from synth.design.parameterisation import Parameterisation, design_target
+from synth.design.parameterization import Parameterization, design_target
 from synth.errors import ParameterError
 from synth.lti import ModelGrid
 
@@ -44,13 +44,13 @@ MODE_BANDS = {"wobble": WOBBLE_BAND, "weave": WEAVE_BAND}
 
 
 # ------------------------------------------------------------------ stable ranges (Table 5)
-def _verdict(target: Parameterisation, z: np.ndarray, problem: DesignProblem,
+def _verdict(target: Parameterization, z: np.ndarray, problem: DesignProblem,
              rule: StabilityRule = DEFAULT_RULE) -> StabilityVerdict:
     num, den = target.admittance(z)
     return stability_from_eigenvalues(closed_loop_eigenvalues(problem, num, den), problem, rule)
 
 
-def _end_report(target: Parameterisation, z: np.ndarray, grid: ModelGrid, value: float,
+def _end_report(target: Parameterization, z: np.ndarray, grid: ModelGrid, value: float,
                 reason: str, rule: StabilityRule = DEFAULT_RULE) -> dict:
     st = _verdict(target, z, grid, rule)
     return {"value": value, "reason": reason,
@@ -95,7 +95,7 @@ def stable_ranges(network: Any, params: Mapping[str, float], grid: ModelGrid,
     return {"network": target.label, "params": dict(params), "ranges": ranges}
 
 
-def _one_end(target: Parameterisation, z0: np.ndarray, j: int, direction: int, grid: ModelGrid,
+def _one_end(target: Parameterization, z0: np.ndarray, j: int, direction: int, grid: ModelGrid,
              log_limit: float, log_step: float, rtol: float,
              rule: StabilityRule = DEFAULT_RULE) -> tuple[float | None, dict]:
     def margin(shift: float) -> float:

@@ -30,8 +30,8 @@ from synth.design.epigraph import EpigraphProblem, evaluate_point
 from synth.design.multistart import StartOutcome, run_start, screen_starts
 from synth.design.problem import DesignProblem, as_problem
 from synth.design.stability_rule import StabilityRule, model_margins
-from synth.design.parameterisation import (
-    BiquadraticParameterisation, design_target, hand_start,
+from synth.design.parameterization import (
+    BiquadraticParameterization, design_target, hand_start,
 )
 from synth.errors import InfeasibleError, ParameterError
 from synth.lti import FrequencyResponseSet, ModelGrid
@@ -164,7 +164,7 @@ def _screen_network(name: str, design: DesignProblem, sentinels: list[int] | Non
     return out
 
 
-def _boundary_starts(target: BiquadraticParameterisation, design: DesignProblem,
+def _boundary_starts(target: BiquadraticParameterization, design: DesignProblem,
                      criterion: str, max_iter: int,
                      known: Mapping[str, "OptimizationResult"] | None = None,
                      screening: list | None = None) -> list[tuple[str, np.ndarray]]:
@@ -232,9 +232,9 @@ def optimize_network(network: Any, grid: "ModelGrid | DesignProblem",
 
     Parameters
     ----------
-    network : str or Network or Parameterisation
+    network : str or Network or Parameterization
         ``"SC-1"`` … ``"SC-5"``, a network string such as ``"s(k,c,b)"``, a Network or a
-        Parameterisation.
+        Parameterization.
     grid : ModelGrid or DesignProblem
         The plant: a :class:`~synth.design.problem.DesignProblem` (``fr``, ``gamma``,
         ``road`` and ``rule`` default to its own), or a ModelGrid with its ``fr``.
@@ -306,7 +306,7 @@ def optimize_network(network: Any, grid: "ModelGrid | DesignProblem",
         for i, params in enumerate(starts):
             start_list.append((f"given {i}", target.z_from(params)))
     screening: list | None = None
-    if starts is None and isinstance(target, BiquadraticParameterisation):
+    if starts is None and isinstance(target, BiquadraticParameterization):
         screening = [] if criterion == "Jf" else None
         boundary = _boundary_starts(target, design, criterion, max_iter, boundary_results,
                                     screening)

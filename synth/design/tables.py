@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import Sequence
 
-from synth.design.parameterisation import SC5_COEFFICIENTS
+from synth.design.parameterization import SC5_COEFFICIENTS
 from synth.design.problem import DesignProblem, as_problem
 from synth.design.sqp import optimize_network
 from synth.lti import FrequencyResponseSet, ModelGrid

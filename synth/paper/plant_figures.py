@@ -29,7 +29,7 @@ import numpy as np  # noqa: E402
 
 from synth.calibration.targets import cusp_frequency, negative_real_crossings  # noqa: E402
 from synth.design.closed_loop import closed_loop_eigenvalues, closed_loop_matrices  # noqa: E402
-from synth.design.parameterisation import NOMINAL_DAMPER  # noqa: E402
+from synth.design.parameterization import NOMINAL_DAMPER  # noqa: E402
 from synth.design.robustness import WEAVE_BAND, WOBBLE_BAND  # noqa: E402
 from synth.errors import ParameterError  # noqa: E402
 from synth.lti import ModelGrid  # noqa: E402

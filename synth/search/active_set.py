@@ -29,7 +29,7 @@ from synth.design.active_trims import ActiveTrims, GridCheck, check_grid, solve_
 from synth.design.criteria import evaluate_admittance
 from synth.design.epigraph import Z_BOUNDS, EpigraphProblem
 from synth.design.multistart import jf_scores, run_start, screen_starts
-from synth.design.parameterisation import MATCH_FREQUENCY, Parameterisation, design_target
+from synth.design.parameterization import MATCH_FREQUENCY, Parameterization, design_target
 from synth.design.problem import DesignProblem, as_problem, fr_rows
 from synth.design.stability_rule import StabilityRule
 from synth.lti import FrequencyResponseSet, ModelGrid
@@ -92,7 +92,7 @@ class _Family:
     """State shared by the starts of one family: the plant, the epigraph problem and the
     active trims (shared by every start, so later starts usually need one check)."""
 
-    target: Parameterisation
+    target: Parameterization
     problem: DesignProblem
     max_iter: int
     trims: ActiveTrims = field(default_factory=ActiveTrims)
@@ -140,7 +140,7 @@ def fr_subset(fr: FrequencyResponseSet, index) -> FrequencyResponseSet:
     return fr_rows(fr, np.asarray(index))
 
 
-def screened_starts(target: Parameterisation, problem: DesignProblem,
+def screened_starts(target: Parameterization, problem: DesignProblem,
                     rng: np.random.Generator, n_starts: int, spread: float = 10.0
                     ) -> list[tuple[str, np.ndarray, float]]:
     """(label, z, J_f) of the hand start and the ``n_starts`` best distinct random
@@ -198,7 +198,7 @@ def _solve_start(fam: _Family, label: str, z0: np.ndarray, best_J: float | None,
                   "J": res.check.J if stable else None}
 
 
-def parent_starts(target: Parameterisation, problem: "DesignProblem | FrequencyResponseSet",
+def parent_starts(target: Parameterization, problem: "DesignProblem | FrequencyResponseSet",
                   warm: Sequence[tuple[str, Mapping[str, float | str]]]
                   ) -> tuple[list[tuple[str, np.ndarray, float]],
                              list[tuple[str, np.ndarray, float]]]:
@@ -243,7 +243,7 @@ def parent_starts(target: Parameterisation, problem: "DesignProblem | FrequencyR
     return limits, screened
 
 
-def _scores(target: Parameterisation, problem: DesignProblem, cands: np.ndarray) -> np.ndarray:
+def _scores(target: Parameterization, problem: DesignProblem, cands: np.ndarray) -> np.ndarray:
     """J_f of each candidate on all pairs (inf where Y is not finite)."""
     with np.errstate(divide="ignore", invalid="ignore"):
         Y = target.response(cands, problem.fr.omega)
@@ -362,7 +362,7 @@ def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyRe
 EXACT_CANDIDATES = 5
 
 
-def _exactly_verified(fam: _Family, exact: Parameterisation, z_best: np.ndarray,
+def _exactly_verified(fam: _Family, exact: Parameterization, z_best: np.ndarray,
                       records: list[dict]) -> tuple[tuple | None, list[dict]]:
     """The best design whose exact re-evaluation is stable, and the ones it rejected.
 
@@ -394,7 +394,7 @@ def _exactly_verified(fam: _Family, exact: Parameterisation, z_best: np.ndarray,
     return None, rejected
 
 
-def _result(fam: _Family, exact: Parameterisation, best: tuple[float, np.ndarray] | None,
+def _result(fam: _Family, exact: Parameterization, best: tuple[float, np.ndarray] | None,
             records: list[dict], elapsed: float) -> dict[str, Any]:
     """The search outcome of the best design, its J and stability re-evaluated exactly."""
     detail = {"active_trims": len(fam.active), "full_checks": fam.full_checks + 1}

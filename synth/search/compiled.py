@@ -1,6 +1,6 @@
 """The search's optimiser on a compiled admittance.
 
-:class:`FastNetworkTarget` is a :class:`~synth.design.parameterisation.NetworkParameterisation`
+:class:`FastNetworkTarget` is a :class:`~synth.design.parameterization.NetworkParameterization`
 whose ``admittance`` is a :class:`~synth.networks.compiled.CompiledAdmittance`; the
 search's optimiser hands it to the design package's SQP.  Its ``response`` is a :class:`~synth.networks.compiled.CompiledResponse`: the
 tree's own arithmetic (element admittances, parallel sums, series sums of inverses, in
@@ -15,14 +15,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from synth.design.parameterisation import NetworkParameterisation
+from synth.design.parameterization import NetworkParameterization
 from synth.networks.compiled import CompiledAdmittance, CompiledResponse
 
 __all__ = ["CompiledAdmittance", "CompiledResponse", "FastNetworkTarget", "fast_target"]
 
 
 @dataclass
-class FastNetworkTarget(NetworkParameterisation):
+class FastNetworkTarget(NetworkParameterization):
     """A network parameterisation whose ``admittance`` is compiled (see the module)."""
 
     def __post_init__(self) -> None:
@@ -43,7 +43,7 @@ class FastNetworkTarget(NetworkParameterisation):
 def fast_target(target):
     """``target`` with a compiled admittance when it is a series-parallel network's
     parameterisation (the same names, label, bounds and starts); else ``target`` itself."""
-    if type(target) is not NetworkParameterisation or not hasattr(target.network, "root"):
+    if type(target) is not NetworkParameterization or not hasattr(target.network, "root"):
         return target
     fast = FastNetworkTarget(target.network, label=target.label)
     fast.__dict__.update({k: v for k, v in target.__dict__.items() if k not in fast.__dict__})

@@ -11,7 +11,7 @@ from synth.design.active_trims import ActiveTrims, check_grid, solve_on_active_t
 from synth.design.criteria import evaluate_network
 from synth.design.epigraph import EpigraphProblem
 from synth.design.multistart import run_start, screen_starts
-from synth.design.parameterisation import design_target
+from synth.design.parameterization import design_target
 from synth.design.problem import DesignProblem
 from synth.design.sqp import optimize_network
 from synth.design.stability_rule import mode_margins

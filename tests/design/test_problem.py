@@ -94,6 +94,6 @@ def test_a_start_ending_just_outside_the_rule_is_repaired():
 
 
 def problem_admittance(res):
-    from synth.design.parameterisation import design_target
+    from synth.design.parameterization import design_target
     target = design_target(res.network)
     return target.admittance(target.z_from(res.params))

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import synth.design.sqp as sqp
-from synth.design.parameterisation import SC5_COEFFICIENTS, design_target
+from synth.design.parameterization import SC5_COEFFICIENTS, design_target
 from synth.design.robustness import stable_ranges
 from synth.design.sqp import SC5_BOUNDARY_NETWORKS, optimize_network
 from synth.networks import Biquadratic, HAND_DESIGNS, parse

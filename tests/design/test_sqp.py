@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from synth.design.criteria import evaluate_network, jf_from_response, jt
-from synth.design.parameterisation import BiquadraticParameterisation, design_target
+from synth.design.parameterization import BiquadraticParameterization, design_target
 from synth.design.epigraph import EpigraphProblem
 from synth.design.sqp import optimize_network
 from synth.errors import InfeasibleError, ParameterError
@@ -49,7 +49,7 @@ def test_networks_beat_damper_and_sc5_best(grid, fr):
 
 def test_sc5_result_is_positive_real(grid, fr):
     res = optimize_network("SC-5", grid, fr, "Jf", n_random=1)
-    target = BiquadraticParameterisation()
+    target = BiquadraticParameterization()
     z = target.z_from(res.params)
     assert target.constraints(z)[0] >= -1e-9
     assert target.biquadratic(z).pr_margin() >= -1e-9 * max(res.params.values()) ** 2

@@ -9,7 +9,7 @@ import synth.design.multistart as multistart
 import synth.design.sqp as sqp
 from synth.design.closed_loop import closed_loop_hessenberg, hessenberg_eigenvalues
 from synth.design.criteria import evaluate_network
-from synth.design.parameterisation import _drop_negligible_leading, design_target
+from synth.design.parameterization import _drop_negligible_leading, design_target
 from synth.networks import parse
 from synth.design.problem import DesignProblem
 

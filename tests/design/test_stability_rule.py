@@ -17,7 +17,7 @@ import pytest
 from synth.design.convex.families import pr_family
 from synth.design.convex.iterative import _admissible, _scale, problem_for
 from synth.design.criteria import evaluate_admittance, stability
-from synth.design.parameterisation import design_target
+from synth.design.parameterization import design_target
 from synth.design.plant_source import load_plant
 from synth.design.epigraph import OPTIMISER_SLACK, EpigraphProblem
 from synth.design.stability_rule import (

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from synth.design.criteria import evaluate_network
-from synth.design.parameterisation import design_target
+from synth.design.parameterization import design_target
 from synth.design.plant_source import load_plant
 from synth.paper import PLAN, build_paper
 from synth.paper.findings import findings, sc2_best_of_four, wobble_limits_jf

@@ -79,7 +79,7 @@ def test_trims_left_out_of_the_active_set_are_brought_in(plant, monkeypatch):
 def test_a_start_resonating_on_a_design_frequency_is_moved_off_it(plant, monkeypatch):
     """A start of p(c,s(k,b)) with k/b = 1000 has Y's pole at √(k/b) = 10^1.5 rad/s, one of
     the design frequencies: Y is infinite there, and the screened start is nudged off it."""
-    from synth.design.parameterisation import design_target
+    from synth.design.parameterization import design_target
 
     grid, fr = plant
     target = design_target(parse("p(c,s(k,b))"))
@@ -105,11 +105,11 @@ def test_a_start_resonating_on_a_design_frequency_is_moved_off_it(plant, monkeyp
 def test_a_zero_of_y_on_a_design_frequency_is_the_open_circuit_limit(plant):
     """s(b1,p(k,b2))'s generic start has p(k,b2) resonating at 10^1.5 rad/s: that branch is
     an open circuit there, so Y = 0 exactly (it was NaN from numpy's complex 1/0)."""
-    from synth.design.parameterisation import design_target
+    from synth.design.parameterization import design_target
 
     grid, fr = plant
     target = design_target(parse("s(b1,p(k,b2))"))
-    from synth.design.parameterisation import hand_start
+    from synth.design.parameterization import hand_start
 
     z = target.z_from(hand_start(target)[1])
     Y = target.response(z[None, :], fr.omega)[0]

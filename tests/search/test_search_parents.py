@@ -15,7 +15,7 @@ from synth.search.compiled import CompiledAdmittance, fast_target
 from synth.search.parents import pair_elements, reductions
 from synth.search.runner import SearchSpec, enumerate_families, run_search
 from synth.search.store import ResultStore
-from synth.design.parameterisation import design_target
+from synth.design.parameterization import design_target
 from topologies import canonical_key, iter_networks, mcmillan_degree
 
 OMEGA = np.logspace(0, 2.5, 7)

@@ -15,7 +15,7 @@ from synth.search import methods, runner
 from synth.search.compiled import fast_target
 from synth.search.runner import SearchSpec, run_search
 from synth.search.store import ResultStore
-from synth.design.parameterisation import design_target
+from synth.design.parameterization import design_target
 
 pytestmark = pytest.mark.filterwarnings("ignore:the (serial|thread-based dask) engine")
 

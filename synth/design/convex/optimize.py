@@ -27,7 +27,7 @@ from synth.design.convex.structured import run_structured
 from synth.design.criteria import (
     evaluate_admittance, jf_from_response, normalize_criterion, stability,
 )
-from synth.design.parameterisation import design_target, hand_start
+from synth.design.parameterization import design_target, hand_start
 from synth.design.problem import DesignProblem, as_problem
 from synth.design.sqp import optimize_network
 from synth.design.stability_rule import StabilityRule

@@ -20,7 +20,7 @@ import numpy as np  # noqa: E402
 from synth.design.convex import optimize_convex, order_best  # noqa: E402
 from synth.design.convex.starts import mcmillan_degree  # noqa: E402
 from synth.design.criteria import evaluate_admittance
-from synth.design.parameterisation import design_target  # noqa: E402
+from synth.design.parameterization import design_target  # noqa: E402
 from synth.errors import SynthError  # noqa: E402
 from synth.paper.context import PaperContext, json_safe  # noqa: E402
 from synth.paper.tables import Table, fmt  # noqa: E402

@@ -10,7 +10,7 @@ import numpy as np
 
 from synth.design.criteria import evaluate_network
 from synth.design.figures import road_forcing_bode, root_loci
-from synth.design.parameterisation import NOMINAL_DAMPER
+from synth.design.parameterization import NOMINAL_DAMPER
 from synth.networks import HAND_DESIGNS, named_network, sc3_natural, sc4_natural
 from synth.paper.context import PaperContext, json_safe
 from synth.paper.plant_figures import nyquist_near_minus_one, zoom_locus

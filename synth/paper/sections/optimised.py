@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from synth.design.figures import jt_surface, road_forcing_bode, road_forcing_surface, root_loci
-from synth.design.parameterisation import SC5_COEFFICIENTS, design_target
+from synth.design.parameterization import SC5_COEFFICIENTS, design_target
 from synth.design.robustness import WEAVE_BAND, WOBBLE_BAND, loop_margins
 from synth.design.tables import STUDY_NETWORKS, study_tables
 from synth.paper.context import PaperContext, json_safe
