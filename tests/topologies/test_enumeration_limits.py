@@ -10,7 +10,7 @@ import pytest
 
 from synth.cli import main
 from synth.enumeration import (FAMILY_LIMIT, GENERAL_LIMIT, check_enumerable,
-                               series_parallel_counts)
+                               network_counts, series_parallel_counts)
 from synth.errors import ParameterError
 from topologies.filters import Filters
 from topologies.series_parallel import SeriesParallelTrees
@@ -26,6 +26,16 @@ def test_formula_equals_the_enumerator(options):
     f = Filters.make(n, **options)
     trees = SeriesParallelTrees(f)
     assert series_parallel_counts(f) == {m: trees.count(m) for m in range(1, n + 1)}
+
+
+def test_network_counts_equal_the_enumerator_with_and_without_bridges():
+    from topologies.enumeration import count_networks
+
+    for sp_only in (True, False):
+        options = dict(series_parallel_only=sp_only, kinds="kc", irreducible=False)
+        assert network_counts(Filters.make(5, **options)) == count_networks(5, **options)
+    with pytest.raises(ParameterError, match="limited to"):
+        network_counts(Filters.make(GENERAL_LIMIT + 1, series_parallel_only=False))
 
 
 def test_known_counts_at_the_default_filters():
