@@ -22,26 +22,9 @@ PUBLIC = ("synth.networks", "synth.pr", "synth.poly", "synth.netlist", "synth.lt
           "synth.plant", "synth.design", "synth.design.convex", "synth.realize",
           "synth.search", "synth.paper", "topologies")
 
-#: Public names whose parameters are not documented yet (package.name): the plant's only
-#: (its files belong to the recalibration this round).
-PENDING = {
-    "synth.plant.LinearTyre",
-    "synth.plant.MagicFormulaMC",
-    "synth.plant.Mode",
-    "synth.plant.Motorcycle",
-    "synth.plant.MotorcycleParameters",
-    "synth.plant.PenaltyTyre",
-    "synth.plant.Plant",
-    "synth.plant.Trim",
-    "synth.plant.TrimSolver",
-    "synth.plant.build_grid",
-    "synth.plant.classify",
-    "synth.plant.jacobians",
-    "synth.plant.linearize",
-    "synth.plant.load_parameters",
-    "synth.plant.mirror",
-    "synth.plant.paper_grid",
-}
+#: Public names whose parameters are not documented yet (package.name).  Empty: every
+#: public name is documented, and a new undocumented one fails.
+PENDING: set[str] = set()
 
 
 def _public() -> dict[str, object]:

@@ -19,7 +19,7 @@ the right.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Iterable, Sequence
+from typing import Sequence
 
 import numpy as np
 
@@ -28,14 +28,35 @@ from synth.plant.model import INPUT_NAMES, Motorcycle
 
 #: States that change sign under the left/right mirror.
 LATERAL_STATES = ("u_y", "yaw_rate", "roll", "roll_rate", "lean", "lean_rate", "twist",
-                  "twist_rate", "steer", "steer_rate", "alpha_front", "alpha_rear")
+                  "twist_rate", "steer", "steer_rate", "alpha_front", "alpha_rear", "gamma_front",
+                  "gamma_rear")
 #: Inputs that change sign under the mirror.
 LATERAL_INPUTS = ("steer_torque", "trim_steer_torque")
 
 
 @dataclass
 class Trim:
-    """One steady turn: state ``x`` and inputs ``w`` (see :data:`INPUT_NAMES`)."""
+    """One steady turn: state ``x`` and inputs ``w`` (see :data:`INPUT_NAMES`).
+
+    Parameters
+    ----------
+    roll_deg : float
+        Roll angle (deg).
+    speed : float
+        Forward speed (m/s).
+    x : ndarray
+        The state at the trim (SI units, see ``state_names``).
+    w : ndarray
+        The inputs at the trim (steering torque N·m, …).
+    state_names : tuple of str
+        Names of the entries of ``x``.
+    residual : float
+        Largest residual of the trim equations at ``x`` (SI units).
+    iterations : int
+        Newton iterations taken.
+    details : dict
+        Solver details (continuation path, scales).
+    """
 
     roll_deg: float
     speed: float
@@ -66,7 +87,20 @@ class Trim:
 
 
 class TrimSolver:
-    """Trim solver of one :class:`Motorcycle`."""
+    """Trim solver of one :class:`Motorcycle`.
+
+    Parameters
+    ----------
+    model : Motorcycle
+        The machine's model.
+    tol : float
+        Step tolerance of the Newton iteration (scaled units).
+    residual_tol : float
+        Residual a trim must reach (scaled units); a trim that does not converge raises
+        a clear error.
+    max_iter : int
+        Newton iterations per continuation step.
+    """
 
     def __init__(self, model: Motorcycle, tol: float = 1e-10, residual_tol: float = 1e-9,
                  max_iter: int = 15):
@@ -85,7 +119,8 @@ class TrimSolver:
             n = names[i]
             scales.append({"z": 0.01, "fork": 0.01, "u_y": 0.1, "yaw_rate": 0.1,
                            "front_spin": 10.0, "rear_spin": 10.0,
-                           "alpha_front": 0.01, "alpha_rear": 0.01}.get(n, 0.01))
+                           "alpha_front": 0.01, "alpha_rear": 0.01, "gamma_front": 0.01,
+                           "gamma_rear": 0.01}.get(n, 0.01))
         self._scale = np.array(scales + [1.0, 10.0])
         self._radius = (p.front.radius, p.rear.radius)
 
@@ -268,16 +303,16 @@ class TrimSolver:
     def grid(self, rolls_deg: Sequence[float], speeds: Sequence[float]) -> list[list[Trim]]:
         """Trims at every (speed, roll), speed-major; upright trims continued in speed."""
         out = []
-        previous = None
+        previous: tuple[np.ndarray, float] | None = None     # (packed upright trim, its speed)
         for V in speeds:
             guess = None
             if previous is not None:
-                guess = previous.copy()
+                guess, prev_speed = previous[0].copy(), previous[1]
                 names = [self.model.state_names[i] for i in self._unknown_states]
                 guess[names.index("front_spin")] *= V / prev_speed
                 guess[names.index("rear_spin")] *= V / prev_speed
             up = self.upright(V, guess)
-            previous, prev_speed = self._pack(up.x, up.w), V
+            previous = (self._pack(up.x, up.w), V)
             positive = sorted(r for r in rolls_deg if r >= 0)
             path = dict(zip(positive, self.roll_path(V, positive, start=up)))
             out.append([path[r] if r >= 0 else mirror(self.model, path[-r]) for r in rolls_deg])
@@ -285,7 +320,19 @@ class TrimSolver:
 
 
 def mirror(model: Motorcycle, trim: Trim) -> Trim:
-    """The left/right mirror image of a trim (lateral states and torques change sign)."""
+    """The left/right mirror image of a trim (lateral states and torques change sign).
+
+    Parameters
+    ----------
+    model : Motorcycle
+        The machine's model (for the state names).
+    trim : Trim
+        The trim to mirror.
+
+    Returns
+    -------
+    Trim
+    """
     flip = np.array([-1.0 if n in LATERAL_STATES else 1.0 for n in model.state_names])
     wflip = np.array([-1.0 if n in LATERAL_INPUTS else 1.0 for n in INPUT_NAMES])
     details = {}

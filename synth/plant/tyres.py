@@ -19,6 +19,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from synth.errors import ParameterError
+
 _SMOOTH = 1e-12  # |x| ≈ sqrt(x² + _SMOOTH): analytic and exact to 1e-6 rad
 
 
@@ -47,6 +49,10 @@ class TyreModel:
 
     #: Whether the slip angle is relaxed (a first-order state per tyre).
     relaxed: bool = True
+    #: Camber relaxation length as a multiple r of σ (0: camber acts at once, the plant-v2
+    #: form).  With r > 0 the plant also lags the camber the forces see:
+    #: ``r σ/V_x dγ'/dt + γ' = γ`` (see :mod:`synth.plant.model`).
+    camber_relaxation_ratio: float = 0.0
 
     def forces(self, Fz, kappa, alpha, gamma):
         raise NotImplementedError
@@ -73,6 +79,22 @@ class LinearTyre(TyreModel):
     Coefficients are normalised by the load (1/rad); ``relaxation`` σ in m (constant).  As
     for every relaxed tyre the plant evaluates it at the relaxed slip angle, so the slip
     force and ``Mz`` lag while the camber force acts at once.
+
+    Parameters
+    ----------
+    cornering : float
+        C_α, cornering stiffness per unit load (1/rad).
+    camber : float
+        C_γ, camber stiffness per unit load (1/rad).
+    longitudinal : float
+        C_κ, longitudinal slip stiffness per unit load (dimensionless).
+    trail : float
+        Pneumatic trail (m).
+    relaxation : float
+        Relaxation length σ (m).
+    camber_relaxation_ratio : float
+        r of the camber lag ``r σ/V dγ'/dt + γ' = γ`` (0: camber acts at once, every
+        shipped plant).
     """
 
     cornering: float = 15.0
@@ -80,6 +102,7 @@ class LinearTyre(TyreModel):
     longitudinal: float = 25.0
     trail: float = 0.03
     relaxation: float = 0.2
+    camber_relaxation_ratio: float = 0.0
 
     def forces(self, Fz, kappa, alpha, gamma):
         fy_slip = Fz * self.cornering * alpha
@@ -89,8 +112,11 @@ class LinearTyre(TyreModel):
         return self.relaxation + 0.0 * Fz
 
     def describe(self):
-        return {"model": "LinearTyre", "cornering": self.cornering, "camber": self.camber,
-                "longitudinal": self.longitudinal, "trail": self.trail, "relaxation": self.relaxation}
+        out = {"model": "LinearTyre", "cornering": self.cornering, "camber": self.camber,
+               "longitudinal": self.longitudinal, "trail": self.trail, "relaxation": self.relaxation}
+        if self.camber_relaxation_ratio:
+            out["camber_relaxation_ratio"] = self.camber_relaxation_ratio
+        return out
 
 
 @dataclass
@@ -100,6 +126,13 @@ class PenaltyTyre(TyreModel):
     As the contact damping ``c`` (N·s/m) tends to infinity the contact slip velocity tends
     to zero: the knife-edge, no-slip rolling constraint of the Whipple bicycle (valid down
     to zero speed, unlike a slip-angle tyre).
+
+    Parameters
+    ----------
+    damping : float
+        Contact damping c (N·s/m).
+    relaxed : bool
+        Carry a relaxed slip state (normally not: the constraint has no lag).
     """
 
     damping: float = 1e7
@@ -169,6 +202,27 @@ class MagicFormulaMC(TyreModel):
 
     No ``s·Fx`` term and no vertical shifts (no coefficients for them).  The overturning
     moment comes from the contact point moving round the toroidal crown (plant geometry).
+
+    Parameters
+    ----------
+    coefficients : dict of str to float
+        The MF-MC coefficients by name (pcx1 … qdz11), dimensionless or as the
+        formulas above require.
+    nominal_load : float
+        Fz0 (N).
+    relaxation_coefficients : sequence of float
+        (c1, c2, c3) of σ = Kyα (c1 + c2 V + c3 V²) (σ in m, V in m/s).
+    unloaded_radius : float
+        The wheel radius (m), for information.
+    relaxed : bool
+        Lag the slip angle (a first-order state per tyre).
+    crown_radius : float, optional
+        R0, the moment length scale (m); set by the plant from the wheel.
+    keep_rby3 : bool
+        Keep the fitted asymmetry rBy3 (breaks the left/right symmetry).
+    camber_relaxation_ratio : float
+        r of the camber lag ``r σ/V dγ'/dt + γ' = γ`` (0: camber acts at once, every
+        shipped plant).
     """
 
     coefficients: dict[str, float]
@@ -178,10 +232,15 @@ class MagicFormulaMC(TyreModel):
     relaxed: bool = True
     crown_radius: float | None = None
     keep_rby3: bool = False
+    camber_relaxation_ratio: float = 0.0
     _c: dict[str, float] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         self._c = {k.lower(): float(v) for k, v in self.coefficients.items()}
+        r = self.camber_relaxation_ratio
+        if not (np.isfinite(r) and 0.0 <= r <= 5.0):
+            raise ParameterError(f"parameter 'camber_relaxation_ratio': {r!r} is not in [0, 5] "
+                                 "(camber relaxation length / side-slip relaxation length)")
 
     def _k(self, name: str) -> float:
         return self._c.get(name, 0.0)
@@ -282,9 +341,12 @@ class MagicFormulaMC(TyreModel):
         return self._k("pdy1")
 
     def describe(self):
-        return {"model": "MagicFormulaMC", "form": "SEL2004 (MBSim MagicFormulaSharp reading)",
+        out = {"model": "MagicFormulaMC", "form": "SEL2004 (MBSim MagicFormulaSharp reading)",
                 "coefficients": self._c, "nominal_load": self.nominal_load,
                 "relaxation": list(self.relaxation_coefficients),
                 "relaxation_law": "sigma = Kya(Fz, gamma) (c1 + c2 V + c3 V^2), V forward speed m/s",
                 "R0": self.unloaded_radius, "crown_radius": self.crown_radius,
                 "keep_rby3": self.keep_rby3}
+        if self.camber_relaxation_ratio:      # only when set: v1/v2 keys (cache, artefacts) unchanged
+            out["camber_relaxation_ratio"] = self.camber_relaxation_ratio
+        return out
