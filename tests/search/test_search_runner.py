@@ -208,3 +208,16 @@ def test_named_references_are_optimised_once_as_their_families(tmp_path, grid, f
                                           reference_tasks(SPEC))
     assert [r.name for r in refs] == ["SC-2", "SC-3", "SC-5"]
     assert {t.name for t in merged} == {"SC-1", "SC-4"}
+
+
+def test_the_plan_key_is_the_grouping_code_version_blind_to_documentation():
+    """A plan is keyed by :func:`topologies.artefact.grouping_version`: an edit of a
+    docstring or a comment keeps the plan, an edit of the code replaces it."""
+    from synth.search import runner
+    from topologies.artefact import _code_units, grouping_version
+
+    src = 'def f(x):\n    """Doc."""\n    return x + 1  # why\n'
+    edited = 'def f(x):\n    """Another doc."""\n    # a comment\n    return x + 1\n'
+    changed = 'def f(x):\n    """Doc."""\n    return x + 2\n'
+    assert _code_units(src) == _code_units(edited) != _code_units(changed)
+    assert runner.enumerator_fingerprint() == grouping_version()
