@@ -1,17 +1,11 @@
-"""The optimisation core shared by SQP (:mod:`synth.design.sqp`) and the search's
-active-set optimiser (:mod:`synth.search.active_set`).
+"""The optimisation core shared by SQP and the search's J_f optimiser: the epigraph problem.
 
-* :class:`EpigraphProblem` — objective, constraints and Jacobians of one (network
-  parameterisation, criterion, plant): the epigraph form ``minimise t`` subject to
-  ``t ≥ J_m`` (J_f) or the J_t sector constraints per trim, the stability rule's margin
-  per trim (:mod:`synth.design.stability_rule`, both clauses) and the parameterisation's own
-  constraints; it can be restricted to active trims (constraint generation).
-* :func:`solve_slsqp` — one SLSQP run on it.
-* :func:`verify` — the independent verdict at a point: the criteria module on every
-  model (the stability rule included) and the parameterisation's constraints.
-
-Eigenvalue gradients are first-order perturbation theory for the one mode per trim each
-constraint picks (right/left eigenvectors by inverse iteration, :func:`mode_vectors`).
+:class:`EpigraphProblem` (objective, constraints and Jacobians of one parameterisation,
+criterion and plant, optionally on active trims only), :func:`solve_slsqp` (one SLSQP
+run) and :func:`verify` (the independent verdict at a point: the criteria module on every
+model, the stability rule included).  Eigenvalue gradients are first-order perturbation
+theory for the one mode per trim each constraint picks (:func:`mode_vectors`).  See
+``docs/design_notes.md``, "The optimisation core".
 """
 
 from __future__ import annotations
@@ -25,7 +19,7 @@ from scipy.optimize import minimize
 
 from synth.design.closed_loop import closed_loop_hessenberg, hessenberg_eigenvalues
 from synth.design.criteria import JT_THRESHOLD, CriterionResult, evaluate_admittance
-from synth.design.parameterisation import Parameterisation
+from synth.design.parameterization import Parameterization
 from synth.design.problem import DesignProblem
 from synth.design.stability_rule import DEFAULT_RULE, model_margins
 
@@ -61,7 +55,7 @@ class EpigraphProblem:
     eigendecomposition is needed.
     """
 
-    def __init__(self, target: Parameterisation, problem: DesignProblem, criterion: str):
+    def __init__(self, target: Parameterization, problem: DesignProblem, criterion: str):
         self.target, self.problem, self.criterion = target, problem, criterion
         self.grid, self.fr = problem.grid, problem.fr
         self.gamma, self.road, self.rule = problem.gamma, problem.road, problem.rule
@@ -287,7 +281,7 @@ def mode_vectors(M: np.ndarray, lam: np.ndarray) -> tuple[np.ndarray, np.ndarray
     return out[0], out[1]
 
 
-def evaluate_point(target: Parameterisation, z: np.ndarray, problem: DesignProblem,
+def evaluate_point(target: Parameterization, z: np.ndarray, problem: DesignProblem,
                    criterion: str) -> CriterionResult:
     """The criteria module's evaluation of ``target`` at ``z`` (every model, the rule)."""
     num, den = target.admittance(z)

@@ -1,13 +1,9 @@
 """One start of an optimisation, and the choice of starts: shared by SQP and the search.
 
-* :func:`run_start` — a local optimisation from one start: for J_f first without the
-  stability constraints, then (if the point fails the rule) with them, each solve by
-  constraint generation over trims (:mod:`synth.design.active_trims`); a repair run for a
-  point ending just outside the rule; restarts that polish a feasible J_f result; and the
-  start itself kept if SLSQP ends worse.  The verdict is always the independent one of
-  :func:`synth.design.epigraph.verify`.
-* :func:`screen_starts` — random starts screened by the criterion over a pool, spread
-  apart, optionally stable ones first.
+:func:`run_start` is the local optimisation from one start and :func:`screen_starts`
+the screened random starts; the steps of each are in ``docs/design_notes.md``, "The
+optimisation core".  The verdict is always the independent one of
+:func:`synth.design.epigraph.verify`.
 """
 
 from __future__ import annotations
@@ -21,7 +17,7 @@ import numpy as np
 from synth.design.active_trims import ActiveTrims, describe_sets, solve_on_active_trims
 from synth.design.criteria import CriterionResult, jf_from_response, stability
 from synth.design.epigraph import EpigraphProblem, evaluate_point, solve_slsqp, verify
-from synth.design.parameterisation import Parameterisation, hand_start
+from synth.design.parameterization import Parameterization, hand_start
 from synth.design.problem import DesignProblem
 from synth.errors import SynthError
 
@@ -48,7 +44,44 @@ RESONANCE_NUDGE = 0.01
 
 @dataclass
 class StartOutcome:
-    """What one start did: where it began and ended, and the independent verdict there."""
+    """What one start did: where it began and ended, and the independent verdict there.
+
+    Parameter values are in their element units (k N·m/rad, c N·m·s/rad, b kg·m²; SC-5:
+    the biquadratic's coefficients).
+
+    Attributes
+    ----------
+    label : str
+        Which start: ``"hand"``, ``"random 3"``, a boundary network's name, ….
+    start : dict[str, float]
+        The start's parameter values.
+    start_J : float or None
+        The criterion at the start (None if undefined there).
+    start_stable : bool
+        The stability rule's verdict at the start.
+    params : dict[str, float]
+        The parameter values it ended at.
+    J : float or None
+        The criterion there, by the independent verdict (None if undefined).
+    stable : bool
+        The stability rule's verdict there.
+    success : bool
+        Whether SLSQP reported success.
+    message : str
+        SLSQP's message (and notes of repairs or a kept start).
+    iterations : int
+        SLSQP iterations, all solves together.
+    evaluations : int
+        Objective evaluations, all solves together.
+    elapsed_s : float
+        Wall time of the start (s).
+    worst : dict, optional
+        Where J is attained: ``{"roll_deg", "speed", "omega"}`` (deg, m/s, rad/s).
+    unstable_mode : dict, optional
+        The stability rule's binding mode when the end point fails the rule.
+    rounds : int, optional
+        J_f: solve/check rounds of constraint generation over trims, all solves together.
+    """
 
     label: str
     start: dict[str, float]
@@ -221,7 +254,7 @@ def run_start(problem: EpigraphProblem, label: str, z0: np.ndarray, max_iter: in
         else final.stability.to_dict(), rounds=rounds)
 
 
-def jf_scores(target: Parameterisation, design: DesignProblem, cands: np.ndarray
+def jf_scores(target: Parameterization, design: DesignProblem, cands: np.ndarray
                ) -> tuple[np.ndarray, np.ndarray]:
     """(J_f of each candidate on all pairs, inf where Y is not finite; the candidates, those
     with a pole exactly on a design frequency nudged off it once)."""
@@ -243,7 +276,7 @@ def jf_scores(target: Parameterisation, design: DesignProblem, cands: np.ndarray
     return score, cands
 
 
-def screen_starts(target: Parameterisation, design: DesignProblem, criterion: str,
+def screen_starts(target: Parameterization, design: DesignProblem, criterion: str,
                   rng: np.random.Generator, n_random: int, *, spread: float = 10.0,
                   pool_size: int | None = None, include_hand: bool = False,
                   prefer_stable: bool = True) -> list[tuple[str, np.ndarray, float]]:
@@ -251,14 +284,14 @@ def screen_starts(target: Parameterisation, design: DesignProblem, criterion: st
 
     Parameters
     ----------
-    target : Parameterisation
+    target : Parameterization
         The network's variables.
     design : DesignProblem
         The plant (J_f needs its frequency responses).
     criterion : {"Jf", "Jt"}
         How the pool is ranked: J_f batched (no eigenvalues), J_t by its eigenvalues.
     rng : numpy.random.Generator
-        Source of the pool (:meth:`Parameterisation.random_starts`).
+        Source of the pool (:meth:`Parameterization.random_starts`).
     n_random : int
         Random starts kept.
     spread : float
