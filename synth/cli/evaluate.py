@@ -7,7 +7,7 @@ import argparse
 from synth.cli import add_json_flag
 from synth.cli._options import add_plant_argument, add_plant_family_argument
 from synth.design.criteria import CRITERIA, GAMMA, ROADS, evaluate_admittance, normalize_criterion
-from synth.design.parameterisation import admittance_of
+from synth.design.parameterization import admittance_of
 from synth.design.plant_source import load_plant
 from synth.errors import ParameterError
 from synth.family import problem as families

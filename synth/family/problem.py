@@ -32,7 +32,7 @@ from synth.family.grids import GridBuild, build_grids, stack_grids, stack_respon
 from synth.family.spec import Family, Machine, design_variants, load_family
 from synth.lti import PAPER_ROLLS_DEG, PAPER_SPEEDS
 from synth.design.criteria import evaluate_admittance
-from synth.design.parameterisation import design_target
+from synth.design.parameterization import design_target
 
 __all__ = ["FamilyProblem", "family_problem", "problem_from_grids", "load_plant_family",
            "save_union"]
