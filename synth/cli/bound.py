@@ -10,9 +10,10 @@ from __future__ import annotations
 import argparse
 
 from synth.cli import add_json_flag
-from synth.cli._options import add_plant_argument
+from synth.cli._options import add_plant_argument, add_plant_family_argument
 from synth.design.criteria import GAMMA, ROADS, normalize_criterion
 from synth.design.plant_source import load_plant
+from synth.family import problem as families
 from synth.errors import ParameterError
 
 EXAMPLES = """examples:
@@ -54,6 +55,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--gamma", type=float, default=GAMMA)
     parser.add_argument("--road", default="wheelbase", choices=ROADS)
     add_plant_argument(parser)
+    add_plant_family_argument(parser)
     add_json_flag(parser)
     parser.set_defaults(handler=bound_command, text=bound_text)
 
@@ -68,7 +70,15 @@ def bound_command(args: argparse.Namespace) -> dict:
         raise ParameterError("--quick and --full exclude each other")
     from synth.design.convex.bound import best_of_chains, order_best, order_chain
 
-    grid, fr = load_plant(args.plant)
+    family = None
+    if getattr(args, "plant_family", None) is not None:
+        if args.plant is not None:
+            raise ParameterError("give --plant or --plant-family, not both (a family names its "
+                                 "own parameter set)")
+        family = families.load_plant_family(args.plant_family)
+        grid, fr = family.problem, None
+    else:
+        grid, fr = load_plant(args.plant)
     if args.quick:
         curve = order_chain(grid, fr, args.order, gamma=args.gamma, road=args.road)
         curve.points[:] = [{**p, "chain_variant": "direct"} for p in curve.points]
@@ -82,9 +92,17 @@ def bound_command(args: argparse.Namespace) -> dict:
             curve = best_of_chains(curve, full, "full")
             how += ", and the chain with the SC-2..SC-4 and SQP SC-5 starts (--full)"
     points = [_point(p) for p in curve.points]
+    if family is not None:                       # each degree's design on every machine
+        for p in points:
+            report = family.report_admittance(p["numerator"], p["denominator"], "Jf")
+            p["family"] = {"worst_variant": report["worst_variant"],
+                           "inadmissible": report["inadmissible"],
+                           "variants": [{"variant": r["variant"], "J": r["J"],
+                                         "stable": r["stable"]} for r in report["variants"]]}
     if not args.curve:
         chain = [{"order": p["order"], "J": p["J"], "time_s": p["time_s"],
-                  "chain_variant": p["chain_variant"]} for p in points]
+                  "chain_variant": p["chain_variant"], "family": p.get("family")}
+                 for p in points]
         return {**points[-1], "chain": chain, "total_time_s": curve.time_s,
                 "how": how, "upper_bound_only": True, "notes": curve.notes}
     return {"points": points, "saturates_at": curve.saturates_at, "time_s": curve.time_s,
@@ -94,7 +112,7 @@ def bound_command(args: argparse.Namespace) -> dict:
 def _point(p: dict) -> dict:
     return {"order": p["order"], "J": p["J"], "numerator": p["numerator"],
             "denominator": p["denominator"], "worst": p["worst"], "stable": p["stable"],
-            "chain_variant": p.get("chain_variant"),
+            "chain_variant": p.get("chain_variant"), "family": p.get("family"),
             "time_s": p["time_s"], "steps": len(p["steps"]),
             "step_solve_s": [s["solve_s"] for s in p["steps"]],
             "active": [s["active"] for s in p["steps"]]}
@@ -106,6 +124,7 @@ def bound_text(out: dict, args: argparse.Namespace) -> str:
     lines = [f"best J_f found, PR admittances of degree ≤ n ({out['how']}; upper bounds, "
              "verified designs):"]
     lines += [f"  n = {p['order']}: J_f = {p['J']:.6g}  ({p['chain_variant']} chain)"
+              + (f"; worst variant {p['family']['worst_variant']}" if p.get("family") else "")
               for p in points]
     final = points[-1] if "points" in out else out
     lines.append(f"  degree {final['order']}: numerator {final['numerator']}")

@@ -7,10 +7,11 @@ import sys
 from typing import Any
 
 from synth.cli import add_json_flag, emit
-from synth.cli._options import add_plant_argument
+from synth.cli._options import add_plant_argument, add_plant_family_argument
 from synth.cli._paths import writable_dir
 from synth.design.plant_source import load_plant
-from synth.errors import SynthError
+from synth.errors import ParameterError, SynthError
+from synth.family import problem as families
 from synth.search.methods import METHODS
 from synth.search.report import build_report, report_text
 from synth.search import runner
@@ -100,6 +101,7 @@ def _add_search_options(p: argparse.ArgumentParser) -> None:
     o.add_argument("--seed", type=int, default=0,
                    help="base seed; each topology's seed derives from it and its family key")
     add_plant_argument(o)
+    add_plant_family_argument(o)
     o.add_argument("--no-references", dest="references", action="store_false",
                    help="do not optimise the references (SC-1 ... SC-5, order-n curve)")
     o.add_argument("--no-parent-starts", dest="parent_starts", action="store_false",
@@ -143,14 +145,32 @@ def search_command(args: argparse.Namespace) -> runner.SearchSummary:
         n_starts=args.n_starts, max_iter=args.max_iter, seed=args.seed,
         references=args.references, optimizer=args.optimizer, order_curve=args.order_curve,
         parent_starts=args.parent_starts)
-    grid, fr = load_plant(args.plant)
+    family = None
+    if getattr(args, "plant_family", None) is not None:
+        if args.plant is not None:
+            raise ParameterError("give --plant or --plant-family, not both (a family names its "
+                                 "own parameter set)")
+        family = families.load_plant_family(args.plant_family, workers=args.jobs)
+        grid, fr = family.problem.grid, family.problem.fr
+    else:
+        grid, fr = load_plant(args.plant)
     summary = runner.run_search(spec, grid, args.store, fr=fr, engine=args.engine, jobs=args.jobs,
                          scheduler=args.scheduler, progress=args.progress)
+    if family is not None:
+        for row in summary.best:                 # each winner on every machine of the family
+            row["family"] = _family_summary(family.report(row["params"], row["network"],
+                                                          spec.criterion))
     if summary.interrupted:
         emit(summary, args.json)            # what was stored before the interruption
         sys.stdout.flush()
         raise KeyboardInterrupt
     return summary
+
+
+def _family_summary(report: dict[str, Any]) -> dict[str, Any]:
+    return {"worst_variant": report["worst_variant"], "inadmissible": report["inadmissible"],
+            "variants": [{"variant": r["variant"], "J": r["J"], "stable": r["stable"]}
+                         for r in report["variants"]]}
 
 
 def report_command(args: argparse.Namespace) -> dict[str, Any]:

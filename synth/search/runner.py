@@ -260,8 +260,10 @@ class SearchSummary:
         if refs:
             lines.append(f"references: {refs}")
         for i, row in enumerate(self.best, 1):
+            family = row.get("family")
             lines.append(f"  {i:2d}. J = {row['J']:.5g}  {row['network']}  "
-                         f"({row['element_count']} elements)")
+                         f"({row['element_count']} elements)"
+                         + (f"; worst variant {family['worst_variant']}" if family else ""))
         return "\n".join(lines)
 
 

@@ -2,6 +2,8 @@
 
 import json
 
+import numpy as np
+
 import pytest
 
 from synth.cli import main
@@ -71,3 +73,49 @@ def test_convex_over_a_family_reports_every_variant(capsys, monkeypatch):
     data = json.loads(out)
     assert code == 0 and data["method"] == "convex" and data["family"]["inadmissible"] == []
     assert data["J"] == pytest.approx(data["family"]["J"], rel=1e-9)
+
+
+def test_search_over_a_family_names_each_winners_worst_variant(capsys, monkeypatch, tmp_path):
+    """``synth search --plant-family``: the search runs on the union of the variants, and
+    each winner is judged on every machine; the worst variant is the one where its J is
+    largest, equal to the union's J (checked against a fresh evaluation per variant)."""
+    import synth.family.problem as fp
+    from synth.design.criteria import evaluate_network
+    from synth.networks import parse
+
+    fam = synthetic_family()
+    monkeypatch.setattr(fp, "load_plant_family", lambda path, workers=2: fam)
+    code, out, err = run(capsys, "search", "--max-elements", "1", "--plant-family", "x",
+                         "--store", str(tmp_path / "s.sqlite"), "--starts", "0",
+                         "--max-iter", "20", "--engine", "serial", "--no-references",
+                         "--no-progress", "--json")
+    assert code == 0, err
+    data = json.loads(out)
+    assert data["best"], "no stable design found"
+    for row in data["best"]:
+        report = row["family"]
+        per_variant = {r["variant"]: r["J"] for r in report["variants"]}
+        assert report["worst_variant"] == max(per_variant, key=per_variant.get)
+        assert max(per_variant.values()) == pytest.approx(row["J"], rel=1e-9)
+        name, index = report["worst_variant"], [m.name for m in fam.machines].index(
+            report["worst_variant"])
+        sub = fam.problem.subset(np.flatnonzero(fam.variant == index))
+        again = evaluate_network(parse(row["network"]), row["params"], sub, criterion="Jf")
+        assert again.J == pytest.approx(per_variant[name], rel=1e-9)
+    code, out, _ = run(capsys, "search", "--max-elements", "1", "--plant-family", "x",
+                       "--plant", "synthetic", "--store", str(tmp_path / "t.sqlite"))
+    assert code == 2
+
+
+def test_bound_over_a_family_reports_the_worst_variant(capsys, monkeypatch):
+    import synth.family.problem as fp
+    monkeypatch.setattr(fp, "load_plant_family", lambda path, workers=2: synthetic_family())
+    code, out, err = run(capsys, "bound", "--order", "1", "--quick", "--plant-family", "x",
+                         "--json")
+    assert code == 0, err
+    data = json.loads(out)
+    per_variant = {r["variant"]: r["J"] for r in data["family"]["variants"]}
+    assert data["family"]["worst_variant"] == max(per_variant, key=per_variant.get)
+    assert max(per_variant.values()) == pytest.approx(data["J"], rel=1e-6)
+    code, out, _ = run(capsys, "bound", "--order", "1", "--quick", "--plant-family", "x")
+    assert code == 0 and "worst variant" in out
