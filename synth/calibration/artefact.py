@@ -33,7 +33,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from synth.calibration import parameter_set as ps
-from synth.errors import TrimError
+from synth.errors import ParameterError, TrimError
 from synth.lti import PAPER_ROLLS_DEG, PAPER_SPEEDS, FrequencyResponseSet, ModelGrid, design_frequencies
 
 SCHEMA = "plant_gsxr1000/1"
@@ -47,6 +47,8 @@ VERSIONS = {
     "gsxr1000": (GRID_FILE, ps.PARAMETER_FILE),
     f"gsxr1000_{CURRENT_VERSION}": (GRID_FILE, ps.PARAMETER_FILE),
     "gsxr1000_v1": ("plant_gsxr1000_v1.npz", "gsxr1000_v1_params.json"),   # no .fr.npz
+    # issue 18's plant-v3 candidate (not the default; the lead decides): Ω + responses
+    "gsxr1000_v3_candidate": ("plant_gsxr1000_v3_candidate.npz", "gsxr1000_v3_candidate_params.json"),
 }
 STRAIGHT_SPEEDS = tuple(float(v) for v in np.arange(5.0, 85.1, 2.5))
 
@@ -120,6 +122,30 @@ def build_artefact(folder: Path | None = None, rolls: Sequence[float] = PAPER_RO
         save_grid(folder / name, grid, trims, unreachable, extra)
         out[name] = extra
     return out
+
+
+def build_named_artefact(name: str, version: str, folder: Path | None = None,
+                         rolls: Sequence[float] = PAPER_ROLLS_DEG,
+                         speeds: Sequence[float] = PAPER_SPEEDS) -> dict[str, Any]:
+    """Build Ω (and its ``.fr.npz`` responses) for the plant ``name`` of :data:`VERSIONS`
+    from its own parameter file, as :func:`build_artefact` does for the default (no
+    straight sweep; the default files are left alone).  ``version``: the plant version
+    written into the metadata (e.g. ``"v3-candidate"``)."""
+    if name not in VERSIONS:
+        raise ParameterError(f"plant '{name}': not one of {sorted(VERSIONS)}")
+    grid_file, parameter_file = VERSIONS[name]
+    if grid_file == GRID_FILE:
+        raise ParameterError(f"plant '{name}': is the default plant, built by build_artefact")
+    folder = ps.data_file("") if folder is None else Path(folder)
+    source = ps.data_file(parameter_file)
+    params = ps.parameters_of(ps.load_layout(source))
+    grid, trims, unreachable = build_points(params, rolls, speeds)
+    extra = {"schema": SCHEMA, "plant_version": version, "parameter_file": parameter_file,
+             "parameter_hash": parameter_hash(source), "rolls_deg": list(map(float, rolls)),
+             "speeds": list(map(float, speeds)), "models": len(grid),
+             "requested": len(rolls) * len(speeds), "unreachable": len(unreachable)}
+    save_grid(folder / grid_file, grid, trims, unreachable, extra)
+    return extra
 
 
 def load_artefact(name: str = GRID_FILE) -> tuple[ModelGrid, FrequencyResponseSet, dict[str, Any]]:
