@@ -126,3 +126,53 @@ def v3_residuals_jf(layout: dict[str, Any]) -> np.ndarray:
         return np.concatenate([base, jf_terms(lay, res["band_low"], res["band_high"])])
     except (SynthError, ValueError):
         return np.full(F.RESIDUALS + 3, 10.0)
+
+
+#: Speeds (m/s) of the straight-running weave-edge probe.
+PROBE_SPEEDS = (55.0, 61.0, 65.0, 69.0, 73.0, 75.0)
+
+
+def straight_weave_curve(layout: dict[str, Any], speeds=PROBE_SPEEDS) -> dict[str, Any]:
+    """Straight-running damper probe (≈ 1 s): the upper critical damper (N·m·s/rad) at
+    each speed (m/s), its ``slope`` c(last) − min c(others) (≤ 0: the weave edge is at the
+    last speed), and A's (damper, frequency) and C's frequency (rad/s) at the last speed."""
+    from synth.calibration.damper import DamperLoop
+    from synth.calibration.linear_models import PlantEvaluator
+
+    ev = PlantEvaluator(ps.parameters_of(keep_total_mass(copy.deepcopy(layout))))
+    keys = [(0.0, float(v)) for v in speeds]
+    d = F.critical_dampers(DamperLoop([s.model for s in ev.straight(speeds)], keys))
+    c = np.array([d[k][2] for k in keys])
+    last = d[keys[-1]]
+    return {"c_high": c, "slope": float(c[-1] - c[:-1].min()), "A_damper": last[0],
+            "A_omega": last[1], "C_omega": last[3]}
+
+
+def straight_residuals(layout: dict[str, Any]) -> np.ndarray:
+    """Residuals of the straight-running pre-fit: c_high(75) = 9.1992 (2 %), slope ≤ −0.1
+    (0.05), A's and C's frequencies 47.6 and 28.36 rad/s (1.5 %), A's damper ≈ 5.6 (soft)."""
+    import math
+
+    try:
+        w = straight_weave_curve(layout)
+    except Exception:          # an unreachable trim or a failed linearisation
+        return np.full(5, 10.0)
+
+    def f(x, default=5.0):
+        return x if math.isfinite(x) else default
+
+    return np.array([f((w["c_high"][-1] - 9.1992) / (0.02 * 9.1992)),
+                     f(max(0.0, w["slope"] + 0.1) / 0.05),
+                     f((w["A_omega"] - 47.6) / (0.015 * 47.6)), f((w["C_omega"] - 28.36) / (0.015 * 28.36)),
+                     f(0.5 * (w["A_damper"] - 5.6), 3.0)])
+
+
+#: Values of the straight-running pre-fit (the probes' levers; fit 1 of docs/calibration.md).
+PREFIT_PARAMETERS = (
+    "inertias_kgm2.rear_wheel_spin_Iyy", "inertias_kgm2.front_wheel_spin_Iyy",
+    "compliances.frame_twist_stiffness_Nm_per_rad", "compliances.frame_twist_damping_Nms_per_rad",
+    "inertias_kgm2.main_frame.Ixz", "points_m.p8_centre_of_mass_main_frame.x",
+    "compliances.rider_upper_body_lean_restraint_frequency_Hz", "inertias_kgm2.front_steer_body.Izz",
+    "tyres_motorcycle_magic_formula.relaxation_scale.rear", "aerodynamics.drag_area_CDA_m2",
+    "masses_kg.front_suspension_body_Mff_sus", "points_m.p10_centre_of_mass_rider_upper_body.z",
+)
