@@ -16,13 +16,19 @@ main frame, whose total is a known value).
 from __future__ import annotations
 
 import copy
+import math
 from typing import Any
 
 import numpy as np
 
 from synth.calibration import damper_fit as F
 from synth.calibration import parameter_set as ps
+from synth.calibration.artefact import build_points
 from synth.calibration.calibrate import DAMPER_FIT_PARAMETERS
+from synth.calibration.damper import STUDY, DamperLoop, jf_optimum
+from synth.calibration.linear_models import PlantEvaluator
+from synth.errors import SynthError
+from synth.lti import FrequencyResponseSet, design_frequencies
 
 #: The machine's total mass with the 72 kg rider (kg): 205 kg ready to ride + 72 kg.
 TOTAL_MASS_KG = 277.0
@@ -95,9 +101,6 @@ def jf_terms(layout: dict[str, Any], low: float, high: float) -> np.ndarray:
     band [low, high]: its optimum's c (5 %), log J_f/109.84 (0.1), and how much the worst
     trim above 15 m/s exceeds the worst at ≥ 39 deg and ≤ 15 m/s at that optimum (1 % of J_f; 0 when
     the worst is at ≤ 15 m/s, the study's (45 deg, 9 m/s))."""
-    from synth.calibration.artefact import build_points
-    from synth.calibration.damper import STUDY, jf_optimum
-    from synth.lti import FrequencyResponseSet, design_frequencies
 
     grid = build_points(ps.parameters_of(layout), JF_ROLLS, JF_SPEEDS)[0]
     fr = FrequencyResponseSet.from_grid(grid, design_frequencies())
@@ -115,8 +118,6 @@ def jf_terms(layout: dict[str, Any], low: float, high: float) -> np.ndarray:
 def v3_residuals_jf(layout: dict[str, Any]) -> np.ndarray:
     """:func:`v3_residuals` and :func:`jf_terms` (13 residuals; 10 each when the band is
     lost or a trim fails)."""
-    from synth.errors import SynthError
-
     lay = keep_total_mass(copy.deepcopy(layout))
     try:
         res = F.analyse(lay, EXTRA_V3)
@@ -136,8 +137,6 @@ def straight_weave_curve(layout: dict[str, Any], speeds=PROBE_SPEEDS) -> dict[st
     """Straight-running damper probe (≈ 1 s): the upper critical damper (N·m·s/rad) at
     each speed (m/s), its ``slope`` c(last) − min c(others) (≤ 0: the weave edge is at the
     last speed), and A's (damper, frequency) and C's frequency (rad/s) at the last speed."""
-    from synth.calibration.damper import DamperLoop
-    from synth.calibration.linear_models import PlantEvaluator
 
     ev = PlantEvaluator(ps.parameters_of(keep_total_mass(copy.deepcopy(layout))))
     keys = [(0.0, float(v)) for v in speeds]
@@ -151,11 +150,10 @@ def straight_weave_curve(layout: dict[str, Any], speeds=PROBE_SPEEDS) -> dict[st
 def straight_residuals(layout: dict[str, Any]) -> np.ndarray:
     """Residuals of the straight-running pre-fit: c_high(75) = 9.1992 (2 %), slope ≤ −0.1
     (0.05), A's and C's frequencies 47.6 and 28.36 rad/s (1.5 %), A's damper ≈ 5.6 (soft)."""
-    import math
 
     try:
         w = straight_weave_curve(layout)
-    except Exception:          # an unreachable trim or a failed linearisation
+    except (SynthError, ValueError, np.linalg.LinAlgError):   # an unreachable trim, a failed linearisation
         return np.full(5, 10.0)
 
     def f(x, default=5.0):
