@@ -30,7 +30,7 @@ from synth.design.problem import DesignProblem
 from synth.family.grids import cached_grid, pinned_env, worker_pool
 from synth.family.problem import admittance_of
 from synth.family.spec import machine_parameters
-from synth.plant.kinematics import generated_module
+from synth.plant.kinematics import cache_dir, generated_module
 
 __all__ = ["Design", "validate", "statistics", "evaluate_machine", "ValidationResult", "ENGINES"]
 
@@ -92,8 +92,14 @@ def statistics(result: ValidationResult) -> dict[str, dict[str, float]]:
 
 
 def evaluate_machine(args) -> dict[str, Any]:
-    """One task: build (or read) the machine's grid, judge every design on it."""
-    family, machine, designs, criterion, rolls, speeds = args
+    """One task: build (or read) the machine's grid, judge every design on it.
+
+    The task carries the caller's cache folder: a pool's fork server keeps the environment
+    of the moment it started, which can be another folder (measured: with the folder
+    changed between two validations in one process, the second one's workers derived the
+    kinematics again, and 2 workers were slower than 1)."""
+    family, machine, designs, criterion, rolls, speeds, cache = args
+    os.environ["SYNTH_CACHE_DIR"] = cache
 
     start = time.perf_counter()
     grid, _, cached = cached_grid(machine_parameters(family, machine), rolls, speeds, workers=1)
@@ -124,7 +130,9 @@ def validate(family: Family, designs: Sequence[Design], n: int = 100, seed: int 
     for m in machines:
         if tuple(round(v, 12) for v in m.values.values()) in design_set:
             raise ParameterError(f"machine {m.name} is a design variant: not out of sample")
-    tasks = [(family, m, list(designs), criterion, list(rolls), list(speeds)) for m in machines]
+    cache = str(cache_dir())
+    tasks = [(family, m, list(designs), criterion, list(rolls), list(speeds), cache)
+             for m in machines]
     generated_module()                                   # derive once, before any worker
     start = time.perf_counter()
     if engine == "serial":

@@ -51,3 +51,19 @@ def test_dask_gives_the_serial_answer(family):
     a = validate(family, DESIGNS, n=2, seed=5, engine="serial", **AXES)
     b = validate(family, DESIGNS, n=2, seed=5, engine="dask", workers=2, **AXES)
     assert np.array_equal(a.J, b.J) and np.array_equal(a.stable, b.stable)
+
+
+def test_pool_workers_use_the_callers_cache_folder(family, tmp_path, monkeypatch):
+    """A pool's fork server keeps the environment of the moment it started: with the cache
+    folder changed between two validations in one process, the second one's workers used
+    the first folder (in the benchmark a deleted one, so every worker derived the
+    kinematics again and 2 workers were slower than 1).  The task now carries the folder."""
+    from synth.family.grids import cache_folder
+
+    first, second = tmp_path / "first", tmp_path / "second"
+    monkeypatch.setenv("SYNTH_CACHE_DIR", str(first))
+    validate(family, DESIGNS, n=1, seed=5, engine="local", workers=1, **AXES)
+    monkeypatch.setenv("SYNTH_CACHE_DIR", str(second))
+    validate(family, DESIGNS, n=1, seed=6, engine="local", workers=1, **AXES)
+    assert cache_folder().is_relative_to(second)
+    assert len(list(cache_folder().glob("grid-*.npz"))) == 1     # the second machine's grid
