@@ -35,6 +35,8 @@ import numpy as np
 from synth.calibration import parameter_set as ps
 from synth.errors import ParameterError, TrimError
 from synth.lti import PAPER_ROLLS_DEG, PAPER_SPEEDS, FrequencyResponseSet, ModelGrid, design_frequencies
+from synth.lti import version_key
+from synth.plant import MODEL_VERSION, Plant
 
 SCHEMA = "plant_gsxr1000/1"
 GRID_FILE = "plant_gsxr1000.npz"
@@ -62,8 +64,6 @@ def parameter_hash(path: Path | None = None) -> str:
 def build_points(params, rolls: Sequence[float], speeds: Sequence[float]) -> tuple[ModelGrid, list, list]:
     """Trims and linear models at every (speed, roll), speed-major, by continuation in
     roll from each upright trim.  Unreachable trims are returned (not silently dropped)."""
-    from synth.plant import MODEL_VERSION, Plant
-    from synth.lti import version_key
 
     plant = Plant(params)
     models, summaries, unreachable = [], [], []

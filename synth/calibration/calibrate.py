@@ -1,10 +1,10 @@
-"""Fit the estimated values of the gsxr1000 set to the spec's targets.
+"""Fit the estimated values of the gsxr1000 set to the study's published targets (docs/problem.md).
 
 Only values whose provenance status is ``estimated`` and that carry physical ``bounds``
 are fitted (:data:`FREE_PARAMETERS`, a chosen subset: the ones the wobble, weave and
 Nyquist targets depend on); known values never move.  The optimiser is
 ``scipy.optimize.least_squares`` (trust-region reflective, box bounds) on the fit
-residuals of :func:`synth.calibration.measure.fit_residuals` (the spec's targets, including
+residuals of :func:`synth.calibration.measure.fit_residuals` (the study's published targets (docs/problem.md), including
 the feasibility of the nominal damper on a subset of Ω), in normalised coordinates
 ``u = (p − lo)/(hi − lo)`` ∈ [0, 1].  The mode picks make the residuals piecewise
 smooth, so the Jacobian is a forward difference with a finite step (2 % of each range),
@@ -27,6 +27,7 @@ from synth.calibration import parameter_set as ps
 from synth.calibration.linear_models import PlantEvaluator
 from synth.calibration.measure import FIT_SPEEDS, TARGETS, fit_residuals, measure
 from synth.errors import ParameterError, SynthError
+from synth.calibration.measure import FEASIBILITY_COUNT
 
 #: Estimated values fitted by default (provenance paths).
 FREE_PARAMETERS = (
@@ -92,7 +93,6 @@ def apply(layout: dict[str, Any], paths: Sequence[str], values: Sequence[float])
 
 def _residual_count(speeds: Sequence[float]) -> int:
     """Number of fit residuals (see :func:`synth.calibration.measure.fit_residuals`)."""
-    from synth.calibration.measure import FEASIBILITY_COUNT
 
     n = len(speeds)
     return n + sum(1 for v in speeds if v <= 22.0 or v >= 28.0) + 9 + FEASIBILITY_COUNT

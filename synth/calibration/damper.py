@@ -1,6 +1,6 @@
 """The pure steering damper Y = c on a set of trims: its stable band and its optima.
 
-The study's damper-only results (spec, "The study's damper-only results", its Tables 3–5
+The study's damper-only results (docs/problem.md, "The study's damper-only results"; its Tables 3–5
 row SC-1) are calibration targets; this module measures the same quantities on our plant:
 
 * the **stable band** of c: the interval containing the nominal damper 6.944 in which the
@@ -16,7 +16,7 @@ row SC-1) are calibration targets; this module measures the same quantities on o
   tan φ = Im λ/(−Re λ) (a 1-D problem: a scan of the band and a bounded scalar
   minimisation around the best scan point, 1e-6 in c);
 * the **J_f optimum**: min over c of max over trims and the 100 design frequencies of
-  max(|P11/(1 + jω c G)|, γ/|1 + jω c G|), γ = 16, wheelbase filtering (spec), likewise.
+  max(|P11/(1 + jω c G)|, γ/|1 + jω c G|), γ = 16, wheelbase filtering (docs/problem.md), likewise.
 
 The closed loops are formed here from the linear models (a pure damper needs no network
 algebra); the verdict is the rule's own (:func:`synth.design.stability_rule.model_margins`);
@@ -36,18 +36,19 @@ from synth.design.stability_rule import (
     DEFAULT_RULE, StabilityRule, mode_margins, nominal_slow_real_parts,
     slow_bounds_from_reference,
 )
+from synth.lti import FrequencyResponseSet, design_frequencies
 
 SIGMA = DEFAULT_RULE.sigma      # rule (a) margin, 1/s (the rule's setting)
 TAU = DEFAULT_RULE.tau          # rule (b) allowance, 1/s
 OSCILLATORY = DEFAULT_RULE.cutoff
 JT_THRESHOLD = 4.0    # J_t considers modes with Im λ above this, rad/s
-GAMMA = 16.0          # J_f's Nyquist-distance weight (spec)
+GAMMA = 16.0          # J_f's Nyquist-distance weight (docs/problem.md)
 NOMINAL = DEFAULT_RULE.nominal_damper
 WOBBLE_MIN = 35.0     # rad/s: above this an edge mode is called wobble
 WEAVE_MIN = 5.0       # rad/s: below this it is the low-speed weave / upper-body mode
 
 
-#: The study's damper-only results (its Tables 3–5, row SC-1; released in the spec as
+#: The study's damper-only results (its Tables 3–5, row SC-1; released as
 #: calibration targets): band ends (N·m·s/rad) and their edges, the J_t and J_f optima.
 STUDY = {
     "band_low": 6.1328, "band_high": 9.1992,
@@ -231,7 +232,6 @@ def characteristics(grid, fr=None) -> dict[str, Any]:
     """Band, edges, J_t and J_f optima of the damper on a :class:`~synth.lti.ModelGrid`
     (``fr``: its responses on the design frequencies, computed if not given).  The
     optima are searched inside the band: stability is a hard constraint of both criteria)."""
-    from synth.lti import FrequencyResponseSet, design_frequencies
 
     keys = list(zip(map(float, grid.roll_deg), map(float, grid.speed)))
     loop = DamperLoop([grid.model(i) for i in range(len(grid))], keys)

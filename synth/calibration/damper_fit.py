@@ -1,6 +1,6 @@
 """Fit residuals of the study's damper-only results (issue 18), on a subset of Ω.
 
-The leading residuals of the calibration since plant v2 (spec decision 1: the damper's
+The leading residuals of the calibration since plant v2 (issue 18's decision 1: the damper's
 band and its edges first, then its optima).  Each evaluation trims and linearises the
 parameter set at :data:`ROLLS` × :data:`SPEEDS` (55 trims, ~2–3 s on one core; the
 A-and-C objective :func:`damper_residuals_ac` adds the 8 trims of :data:`EXTRA_AC`), and

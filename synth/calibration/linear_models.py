@@ -16,6 +16,10 @@ import numpy as np
 
 from synth.errors import TrimError
 from synth.lti import LinearModel
+from synth.plant.linear import linearize
+from synth.plant.model import Motorcycle
+from synth.plant.modes import classify
+from synth.plant.trim import TrimSolver
 
 
 @dataclass
@@ -32,16 +36,12 @@ class PlantEvaluator:
     """Trims and linear models of one :class:`~synth.plant.params.MotorcycleParameters`."""
 
     def __init__(self, params):
-        from synth.plant.model import Motorcycle
-        from synth.plant.trim import TrimSolver
 
         self.params = params
         self.motorcycle = Motorcycle(params)
         self.solver = TrimSolver(self.motorcycle)
 
     def _linearise(self, trim) -> Linearised:
-        from synth.plant.linear import linearize
-        from synth.plant.modes import classify
 
         m = self.motorcycle
         lm = linearize(m, trim)

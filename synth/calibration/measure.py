@@ -1,7 +1,7 @@
-"""Measure every calibration target of the spec on one parameter set.
+"""Measure every calibration target (docs/problem.md) on one parameter set.
 
-:data:`TARGETS` lists the numeric targets (spec, "Published characteristics"): a value
-or a band, and the tolerance that makes a residual of 1 (the spec's own tolerance where
+:data:`TARGETS` lists the numeric targets (docs/problem.md, "Published characteristics"): a value
+or a band, and the tolerance that makes a residual of 1 (the published tolerance where
 it gives one, e.g. 3 % for A and C, 3 m/s for the wobble onset, 15 % for the damper's
 position; for "about"/"near" values the tolerance is stated in the table).  :func:`measure`
 evaluates them on straight-running sweeps (5–85 m/s), the 75 m/s loop sG(jω) and, for
@@ -10,7 +10,7 @@ of Ω (:data:`FEASIBILITY_ROLLS` × :data:`FEASIBILITY_SPEEDS`; the report repea
 check on the full shipped grid, :func:`feasibility_of_models`);
 :mod:`synth.calibration.trends` adds the qualitative trends.
 
-Feasibility targets (spec): "Nominal steering damper: 6.944 N·m·s/rad", "−1/6.944 = −0.144
+Feasibility targets (docs/problem.md): "Nominal steering damper: 6.944 N·m·s/rad", "−1/6.944 = −0.144
 lies roughly midway between A and C. Too little damping: wobble unstable; too much: weave
 unstable" and "A conventional steering damper damps wobble but destabilises weave, so only
 a narrow band of damper values is safe", with the hard stability constraint "every
@@ -32,10 +32,11 @@ import numpy as np
 from synth.calibration import targets as T
 from synth.calibration.damper import DamperLoop
 from synth.calibration.linear_models import Linearised, PlantEvaluator
+from synth.errors import TrimError
 
 #: Nominal steering damper of the study (N·m·s/rad).
 NOMINAL_DAMPER = 6.944
-#: Straight-running sweep of the spec (m/s).
+#: Straight-running sweep of the study (m/s).
 SWEEP_SPEEDS = tuple(float(v) for v in np.arange(5.0, 85.1, 2.5))
 #: Coarser sweep used inside the optimiser (m/s).
 FIT_SPEEDS = tuple(float(v) for v in np.arange(5.0, 85.1, 5.0))
@@ -44,7 +45,7 @@ NYQUIST_SPEED = 75.0
 #: speed (upper-body/weave), high speed (weave, wobble), small and large roll.
 FEASIBILITY_ROLLS = (0.0, 9.0, 21.0, 33.0, 45.0)
 FEASIBILITY_SPEEDS = (7.0, 9.0, 13.0, 25.0, 45.0, 75.0)
-#: |Im λ| above which a closed-loop eigenvalue must be stable (rad/s, spec).
+#: |Im λ| above which a closed-loop eigenvalue must be stable (rad/s, docs/problem.md).
 OSCILLATORY = 1.0
 #: Damper values scanned for the stabilising band (N·m·s/rad), refined by bisection.
 BAND_DAMPERS = tuple(float(c) for c in np.geomspace(0.25, 80.0, 48))
@@ -76,7 +77,7 @@ class Target:
         return (measured - self.value) / self.tolerance
 
     def met(self, measured: float) -> bool:
-        """Met only inside the band (spec decision 4): ``lo ≤ measured ≤ hi`` for a band
+        """Met only inside the band (issue 18's decision 4): ``lo ≤ measured ≤ hi`` for a band
         target (strictly on the side of an infinite band, so the stability targets are
         hard: Re λ < 0, not ≤ one tolerance above it), ``|measured − value| ≤ tolerance``
         for a value target (its band is value ± tolerance)."""
@@ -116,7 +117,7 @@ TARGETS = (
     Target("nominal_damper_abscissa", "largest Re λ (|Im λ| > 1 rad/s) of the closed loop with the nominal "
            "damper 6.944 over Ω (fit: the subset; report: the shipped grid); stable: < 0", "1/s", 0.1,
            band=(-math.inf, 0.0)),
-    # the study's damper-only results (spec; its Tables 3-5, row SC-1), measured on the
+    # the study's damper-only results (its Tables 3-5, row SC-1), measured on the
     # shipped grid over Ω by synth.calibration.damper (σ = 1e-3); tolerances = "done when"
     Target("damper_band_low", "lower end of the stable damper band over Ω (study 6.1328, 5 %)",
            "N·m·s/rad", 0.05 * 6.1328, value=6.1328),
@@ -324,7 +325,6 @@ def feasibility_values(evaluator: PlantEvaluator, rolls: Sequence[float] = FEASI
                        speeds: Sequence[float] = FEASIBILITY_SPEEDS) -> dict[str, Any]:
     """:func:`feasibility_of_models` on trims at ``rolls`` × ``speeds`` (unreachable trims
     are left out and counted)."""
-    from synth.errors import TrimError
 
     turning = evaluator.turning(rolls, speeds)
     keys = sorted(k for k, v in turning.items() if not isinstance(v, TrimError))
@@ -366,7 +366,7 @@ def _nearest_finite(track: np.ndarray, index: int) -> complex:
 
 
 def fit_residuals(m: Measurement) -> np.ndarray:
-    """Residuals the optimiser minimises: the same spec statements as :data:`TARGETS`,
+    """Residuals the optimiser minimises: the same published statements as :data:`TARGETS`,
     written so that they stay informative where a target cannot be measured yet.
 
     * wobble frequency in 47–57 rad/s and wobble stable below 25 m/s, unstable above,

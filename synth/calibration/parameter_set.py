@@ -2,38 +2,9 @@
 
 :func:`build_layout` produces the complete parameter file (``synth/data/gsxr1000_params.json``)
 in the layout of ``sl2001.json`` plus a top-level ``"provenance"`` dict mapping every field
-path (``"masses_kg.main_frame_Mmain"``, ``"points_m.p8_centre_of_mass_main_frame.x"``, …) to
-``{"status": "known"|"estimated"|"calibrated", "source", "reason", "bounds"}``.
-
-Geometry (SAE: x forward, z down, origin on the ground below the rear wheel centre, m):
-
-* wheel centres at the unloaded radii (0.300 m front, 0.315 m rear), 1.405 m apart;
-* the steering axis is inclined 23.8 deg from the vertical and meets the ground
-  ``trail`` = 0.096 m ahead of the front contact; the fork offset that gives this trail
-  is ``R_f sin ε − t cos ε`` = 0.0332 m (:func:`fork_offset`);
-* the steering-head points p2–p4 keep their sl2001 coordinates along and normal to the
-  steering axis (the head is at a similar height on both machines).
-
-Rear suspension: the monoshock unit's rates (gsxr1000.json) are divided by the square of
-the linkage (motion) ratio 2.2 (a public estimate) to give wheel rates; the model's unit
-p12–p13 is placed vertically above the rear axle so its motion ratio is 1 and the wheel
-rates go into it directly.  Unit damping: the mean of bump and rebound (a linear model).
-
-Upper-body restraint: stiffness ``k = I_joint (2π f)²`` with ``I_joint`` the upper-body
-roll inertia about the lean joint p9 (:func:`lean_stiffness`) and ``f`` the estimated
-restraint frequency ``compliances.rider_upper_body_lean_restraint_frequency_Hz`` (starting
-estimate: the secondary quote 11.7 Hz of the facts file; the spec makes it an estimate).
-
-Tyre relaxation: the three coefficients ``(c1, c2, c3)`` of each tyre (thesis Table 9.5)
-are read as the plant reads them (:meth:`synth.plant.tyres.MagicFormulaMC.relaxation_length`,
-the public MBSim ``MagicFormulaSharp`` law): the lateral carcass compliance grows with the
-forward speed, ``1/K_y = c1 + c2 V + c3 V²`` (m/N, V the forward speed in m/s), and the
-relaxation length of the slip-angle lag ``σ/V dα'/dt + α' = α`` is
-``σ = K_yα(Fz, γ)·(c1 + c2 V + c3 V²)``.  At the static loads and scale 1 this gives about
-0.18/0.19 m (front/rear) at low speed, 0.21 m at 25 m/s and 0.34/0.38 m at 75 m/s.  The
-file keeps the coefficients under ``tyres_motorcycle_magic_formula.relaxation`` together
-with an estimated multiplier ``relaxation_scale`` per tyre (1 = the thesis values, the
-starting estimate) applied to all three, hence to σ at every speed.
+path to ``{"status": "known"|"estimated"|"calibrated", "source", "reason", "bounds"}``.
+The geometry, the masses and inertias and the estimated values are described in
+docs/design_notes.md ("The gsxr1000 parameter set").
 """
 
 from __future__ import annotations
@@ -47,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from synth.errors import ParameterError
+from synth.plant.params import from_layout, layout_tyres
 
 PARAMETER_FILE = "gsxr1000_params.json"
 FACTS_SOURCE = "gsxr1000.json"
@@ -555,7 +527,6 @@ def tyres_of(layout: dict[str, Any]):
     MF-MC coefficients of the facts file, the layout's relaxation coefficients times its
     ``relaxation_scale`` (the plant's own :func:`~synth.plant.params.layout_tyres`, so the
     calibration and ``--params FILE`` build the same machine)."""
-    from synth.plant.params import layout_tyres
 
     tyres = layout_tyres(layout)
     if tyres is None:
@@ -567,7 +538,6 @@ def tyres_of(layout: dict[str, Any]):
 def parameters_of(layout: dict[str, Any] | None = None):
     """:class:`~synth.plant.params.MotorcycleParameters` of a layout dict (default: the
     shipped file), through the plant's ``from_layout``."""
-    from synth.plant.params import from_layout
 
     layout = load_layout() if layout is None else layout
     return from_layout(layout, tyres=tyres_of(layout))

@@ -27,6 +27,7 @@ from synth.calibration import targets as T  # noqa: E402
 from synth.calibration.linear_models import PlantEvaluator  # noqa: E402
 from synth.calibration.measure import NOMINAL_DAMPER, nyquist_values  # noqa: E402
 from synth.lti import ModelGrid  # noqa: E402
+from synth.calibration.trends import closed_road_gain, roll_tracks
 
 STRAIGHT_SPEEDS = tuple(float(v) for v in np.arange(5.0, 85.1, 2.5))
 ROLL_SPEEDS = tuple(float(v) for v in range(7, 76, 4))
@@ -84,7 +85,6 @@ def root_locus_straight(ev: PlantEvaluator, out: Path) -> Path:
 
 
 def root_locus_roll(ev: PlantEvaluator, out: Path) -> Path:
-    from synth.calibration.trends import roll_tracks
 
     panels = (0.0, 15.0, 30.0, 45.0)
     turning = ev.turning(tuple(float(r) for r in range(0, 46, 5)), ROLL_SPEEDS)
@@ -181,7 +181,6 @@ def nyquist(ev: PlantEvaluator, out: Path) -> Path:
 
 def road_forcing(ev: PlantEvaluator, out: Path, rolls: Sequence[float] = (15.0, 30.0, 45.0),
                  speeds: Sequence[float] = (10.0, 30.0, 50.0, 70.0)) -> Path:
-    from synth.calibration.trends import closed_road_gain, roll_tracks
 
     turning = ev.turning((0.0,) + tuple(rolls), speeds)
     tracks = roll_tracks(turning, NOMINAL_DAMPER)

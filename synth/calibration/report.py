@@ -26,6 +26,8 @@ from synth.calibration.linear_models import PlantEvaluator
 from synth.calibration.measure import (FEASIBILITY_ROLLS, FEASIBILITY_SPEEDS, NOMINAL_DAMPER, SWEEP_SPEEDS,
                                        TARGETS, feasibility_of_models, measure)
 from synth.calibration.trends import all_trends
+from synth.calibration import artefact as art
+from synth.calibration import damper as D
 
 DEFAULT_OUTPUT = Path("reports") / "calibration"
 
@@ -52,7 +54,6 @@ def grid_feasibility(layout: dict[str, Any]) -> dict[str, Any] | None:
     """Feasibility values (:func:`~synth.calibration.measure.feasibility_of_models`) on
     every model of the shipped grid over Ω, or ``None`` if the shipped artefact was not
     built from this layout's parameter file (hash mismatch) or is missing."""
-    from synth.calibration import artefact as art
 
     try:
         grid, _, meta = art.load_artefact(art.GRID_FILE)
@@ -93,8 +94,6 @@ def build_report(layout: dict[str, Any] | None = None, with_sensitivities: bool 
     damper = None
     if full is not None:          # the targets are statements about all of Ω: the shipped grid
         m.values.update(full["values"])
-        from synth.calibration import artefact as art
-        from synth.calibration import damper as D
 
         grid, fr, _ = art.load_artefact(art.GRID_FILE)
         damper = D.characteristics(grid, fr)

@@ -1,9 +1,9 @@
-"""The calibration targets of the spec, computed from linear models and frequency responses.
+"""The calibration targets (docs/problem.md), computed from linear models and frequency responses.
 
 Pure numerics on :class:`synth.lti.LinearModel` objects and lists of named modes (any
 objects with ``eigenvalue`` (complex, 1/s) and ``name``); nothing here builds a trim.
 
-Loop convention (spec): the compensator torque is ``T = −Y(s)·sδ`` with ``G = δ/T``; a
+Loop convention (docs/problem.md): the compensator torque is ``T = −Y(s)·sδ`` with ``G = δ/T``; a
 damper c, spring k and inerter b in parallel give ``Y = c + k/s + b s``.  Closed loops are
 formed from the linear model's G (:func:`closed_loop_matrix`), never inside the plant.
 
@@ -107,7 +107,7 @@ def weave(modes: Iterable):
     mode named ``wobble`` in that range.
 
     Why the range: the namer can call a fast mode ``weave`` (gsxr1000 straight running
-    at 5–12 m/s with a 100–400 N·m/rad spring: a 56–74 rad/s mode); the spec's weave lies
+    at 5–12 m/s with a 100–400 N·m/rad spring: a 56–74 rad/s mode); the study's weave lies
     below 28 rad/s.  Why the fallback: the namer tells wobble from weave by steer against
     frame amplitude, and on gsxr1000 straight running at 20–40 m/s the weave (16–23
     rad/s) moved the steer more than the frame, so it was called ``wobble``; by the wobble

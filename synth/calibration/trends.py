@@ -1,4 +1,4 @@
-"""The spec's qualitative trends as boolean checks with the numbers behind them.
+"""The study's qualitative trends (docs/problem.md) as boolean checks with the numbers behind them.
 
 Every check closes the loop from the linear model's G (``T = −Y(s)·sδ``,
 :func:`synth.calibration.targets.closed_loop_matrix`); nothing is put inside the plant.
@@ -25,7 +25,7 @@ HARDLY_FREQUENCY = 0.10
 HARDLY_DAMPING = 0.03
 TREND_SPEEDS = (15.0, 35.0, 55.0, 75.0)
 ROLLS = (0.0, 10.0, 20.0, 30.0, 40.0, 45.0)
-#: Speeds (m/s) of the roll trends: Ω's lowest and highest speed (the spec's "low speed"
+#: Speeds (m/s) of the roll trends: Ω's lowest and highest speed (the study's "low speed"
 #: and "high speed" with the nominal damper are ends of the envelope Ω; 10 m/s, used
 #: before, is not a speed of Ω) and two between.
 ROLL_SPEEDS = (PAPER_SPEEDS[0], 25.0, 45.0, PAPER_SPEEDS[-1])
@@ -112,14 +112,14 @@ def spring_trend(sweep: Sequence[Linearised]) -> Trend:
                   "speeds_without_weave": lost, "table": table})
 
 
-#: Inerter values of the trend (kg·m²): the spec's range 0.1–0.2 at both ends.
+#: Inerter values of the trend (kg·m²): the study's range 0.1–0.2 at both ends.
 INERTER_VALUES = (0.1, 0.2)
 
 
 def inerter_verdict(table: dict[float, Any]) -> Trend:
     """The inerter trend read from an :func:`element_table` over ``0`` and
     :data:`INERTER_VALUES`: at every speed the wobble frequency falls monotonically with b,
-    and *every* inerter of the spec's range (both ends, not only 0.2 kg·m²: a statement
+    and *every* inerter of the study's range (both ends, not only 0.2 kg·m²: a statement
     about "an inerter (0.1–0.2 kg·m²)" must hold for 0.1 as well) lowers the wobble
     damping ratio and raises the weave damping ratio against no inerter."""
     lowers, destab, weave_up = [], [], []
@@ -260,7 +260,7 @@ def road_trends(table: dict) -> list[Trend]:
 
 def all_trends(evaluator: PlantEvaluator, sweep: Sequence[Linearised] | None = None,
                rolls: Sequence[float] = ROLLS, roll_speeds: Sequence[float] = ROLL_SPEEDS) -> list[Trend]:
-    """Every trend of the spec's list for one plant."""
+    """Every trend of the study's list for one plant."""
     sweep = evaluator.straight(TREND_SPEEDS) if sweep is None else sweep
     turning = evaluator.turning(rolls, roll_speeds)
     unreachable = sorted(k for k, v in turning.items() if isinstance(v, TrimError))
