@@ -6,10 +6,10 @@
 * :mod:`synth.family.validation` — designs evaluated on out-of-sample machines.
 """
 
-from synth.family.spec import (DEFAULT_FAMILY, Family, FamilyError, FamilyParameter, Machine,
+from synth.family.spec import (DEFAULT_FAMILY, MachineFamily, FamilyError, FamilyParameter, Machine,
                                corner_variants, design_variants, load_family,
                                machine_parameters, parse_family, sample)
 
-__all__ = ["DEFAULT_FAMILY", "Family", "FamilyError", "FamilyParameter", "Machine",
+__all__ = ["DEFAULT_FAMILY", "MachineFamily", "FamilyError", "FamilyParameter", "Machine",
            "corner_variants", "design_variants", "load_family", "machine_parameters",
            "parse_family", "sample"]

@@ -29,7 +29,7 @@ from synth.design.cache import frequency_responses
 from synth.design.problem import DesignProblem
 from synth.errors import ParameterError
 from synth.family.grids import GridBuild, build_grids, stack_grids, stack_responses
-from synth.family.spec import Family, Machine, design_variants, load_family
+from synth.family.spec import MachineFamily, Machine, design_variants, load_family
 from synth.lti import PAPER_ROLLS_DEG, PAPER_SPEEDS
 from synth.design.criteria import evaluate_admittance
 from synth.design.parameterization import design_target
@@ -49,7 +49,7 @@ class FamilyProblem:
     machines: list[Machine]
     variant: np.ndarray
     trim: np.ndarray
-    family: Family | None = None
+    family: MachineFamily | None = None
     builds: list[GridBuild] = field(default_factory=list)
     build_seconds: float = 0.0
 
@@ -124,7 +124,7 @@ def save_union(family: FamilyProblem, path) -> dict[str, Any]:
 
 
 def problem_from_grids(grids, machines: Sequence[Machine], gamma: float = 16.0,
-                       road: str = "wheelbase", responses=None, family: Family | None = None,
+                       road: str = "wheelbase", responses=None, family: MachineFamily | None = None,
                        builds: Sequence[GridBuild] = ()) -> FamilyProblem:
     """A :class:`FamilyProblem` from one grid per machine (``responses``: their
     frequency responses, default from the design's disk cache)."""
@@ -139,7 +139,7 @@ def problem_from_grids(grids, machines: Sequence[Machine], gamma: float = 16.0,
                          family, list(builds))
 
 
-def family_problem(family: Family | str | None = None, machines: Sequence[Machine] | None = None,
+def family_problem(family: MachineFamily | str | None = None, machines: Sequence[Machine] | None = None,
                    workers: int = 1, rolls: Sequence[float] = PAPER_ROLLS_DEG,
                    speeds: Sequence[float] = PAPER_SPEEDS, gamma: float = 16.0,
                    road: str = "wheelbase") -> FamilyProblem:

@@ -78,7 +78,7 @@ from synth.calibration import parameter_set as ps
 from synth.plant import resolve_parameter_file
 from synth.plant.tyres import MagicFormulaMC
 
-__all__ = ["FamilyError", "FamilyParameter", "Family", "Machine", "load_family",
+__all__ = ["FamilyError", "FamilyParameter", "MachineFamily", "Machine", "load_family",
            "parse_family", "design_variants", "corner_variants", "sample", "machine_parameters",
            "HANDLES", "DEFAULT_FAMILY", "resolve_parameter_file", "FACTORIAL_8", "trail_of", "rider_mass_of"]
 
@@ -146,7 +146,7 @@ class Machine:
 
 
 @dataclass(frozen=True)
-class Family:
+class MachineFamily:
     """A base parameter set and its varying values (see the module docstring)."""
 
     name: str
@@ -192,7 +192,7 @@ class Family:
 
 # --------------------------------------------------------------------------- parsing
 
-def load_family(path: str | Path | None = None) -> Family:
+def load_family(path: str | Path | None = None) -> MachineFamily:
     """Read and validate a family file (``.toml`` or ``.json``; default the shipped
     GSX-R1000 family :data:`DEFAULT_FAMILY`)."""
     path = DEFAULT_FAMILY if path is None else Path(path)
@@ -207,7 +207,7 @@ def load_family(path: str | Path | None = None) -> Family:
     return parse_family(data, source=str(path))
 
 
-def parse_family(data: Mapping[str, Any], source: str = "<dict>") -> Family:
+def parse_family(data: Mapping[str, Any], source: str = "<dict>") -> MachineFamily:
     """Validate a parsed family (see the module docstring for the schema and checks)."""
     where = f"family {source}"
     if not isinstance(data, Mapping):
@@ -231,7 +231,7 @@ def parse_family(data: Mapping[str, Any], source: str = "<dict>") -> Family:
     dup = sorted({p for p in paths if paths.count(p) > 1})
     if dup:
         raise FamilyError(f"{where}: path(s) {dup} given more than once")
-    family = Family(str(data.get("name", set_name)), set_name, tuple(params),
+    family = MachineFamily(str(data.get("name", set_name)), set_name, tuple(params),
                     str(data.get("description", "")), source, level, layout)
     for p in params:                                   # both ends must be a machine
         for end in (p.low, p.high):
@@ -418,7 +418,7 @@ def _scaled_tyre(wheel, cornering: float, camber: float):
     return dataclasses.replace(wheel, tyre=dataclasses.replace(tyre, coefficients=c))
 
 
-def machine_parameters(family: Family, machine: Machine):
+def machine_parameters(family: MachineFamily, machine: Machine):
     """The :class:`~synth.plant.params.MotorcycleParameters` of one member of ``family``
     (validated by the plant; :class:`~synth.errors.ParameterError` if not physical)."""
 
@@ -463,7 +463,7 @@ def _layout_digest(layout: dict[str, Any]) -> str:
 
 # --------------------------------------------------------------------------- members
 
-def design_variants(family: Family, level: float | None = None) -> list[Machine]:
+def design_variants(family: MachineFamily, level: float | None = None) -> list[Machine]:
     """The nominal machine and the 8 runs of the 2^(k−p) resolution-III design over the
     family's groups (k ≤ 7 groups; every group at its low/high level in 4 runs each).
 
@@ -488,7 +488,7 @@ def design_variants(family: Family, level: float | None = None) -> list[Machine]
     return out
 
 
-def corner_variants(family: Family, groups: Sequence[str] | None = None) -> list[Machine]:
+def corner_variants(family: MachineFamily, groups: Sequence[str] | None = None) -> list[Machine]:
     """Every corner (2^k) of the named groups (default all; at most 10), the other values
     nominal."""
     groups = list(family.groups if groups is None else groups)
@@ -508,7 +508,7 @@ def corner_variants(family: Family, groups: Sequence[str] | None = None) -> list
     return out
 
 
-def sample(family: Family, n: int, seed: int = 0,
+def sample(family: MachineFamily, n: int, seed: int = 0,
            exclude: Sequence[Machine] | None = None) -> list[Machine]:
     """``n`` machines drawn independently from every entry's distribution (seeded: the
     same seed gives the same machines), none equal to a machine of ``exclude`` (default:

@@ -22,7 +22,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from synth.errors import ParameterError
-from synth.family.spec import Family, Machine, design_variants, sample
+from synth.family.spec import MachineFamily, Machine, design_variants, sample
 from synth.lti import PAPER_ROLLS_DEG, PAPER_SPEEDS
 from synth.design.cache import frequency_responses
 from synth.design.criteria import evaluate_admittance
@@ -114,7 +114,7 @@ def evaluate_machine(args) -> dict[str, Any]:
             "pid": os.getpid()}
 
 
-def validate(family: Family, designs: Sequence[Design], n: int = 100, seed: int = 0,
+def validate(family: MachineFamily, designs: Sequence[Design], n: int = 100, seed: int = 0,
              criterion: str = "Jf", engine: str = "local", workers: int = 2,
              scheduler: str | None = None, machines: Sequence[Machine] | None = None,
              rolls: Sequence[float] = PAPER_ROLLS_DEG,
