@@ -94,11 +94,8 @@ def bound_command(args: argparse.Namespace) -> dict:
     points = [_point(p) for p in curve.points]
     if family is not None:                       # each degree's design on every machine
         for p in points:
-            report = family.report_admittance(p["numerator"], p["denominator"], "Jf")
-            p["family"] = {"worst_variant": report["worst_variant"],
-                           "inadmissible": report["inadmissible"],
-                           "variants": [{"variant": r["variant"], "J": r["J"],
-                                         "stable": r["stable"]} for r in report["variants"]]}
+            p["family"] = families.variant_summary(
+                family.report_admittance(p["numerator"], p["denominator"], "Jf"))
     if not args.curve:
         chain = [{"order": p["order"], "J": p["J"], "time_s": p["time_s"],
                   "chain_variant": p["chain_variant"], "family": p.get("family")}

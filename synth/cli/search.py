@@ -158,19 +158,13 @@ def search_command(args: argparse.Namespace) -> runner.SearchSummary:
                          scheduler=args.scheduler, progress=args.progress)
     if family is not None:
         for row in summary.best:                 # each winner on every machine of the family
-            row["family"] = _family_summary(family.report(row["params"], row["network"],
-                                                          spec.criterion))
+            row["family"] = families.variant_summary(
+                family.report(row["params"], row["network"], spec.criterion))
     if summary.interrupted:
         emit(summary, args.json)            # what was stored before the interruption
         sys.stdout.flush()
         raise KeyboardInterrupt
     return summary
-
-
-def _family_summary(report: dict[str, Any]) -> dict[str, Any]:
-    return {"worst_variant": report["worst_variant"], "inadmissible": report["inadmissible"],
-            "variants": [{"variant": r["variant"], "J": r["J"], "stable": r["stable"]}
-                         for r in report["variants"]]}
 
 
 def report_command(args: argparse.Namespace) -> dict[str, Any]:

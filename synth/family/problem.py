@@ -34,7 +34,7 @@ from synth.lti import PAPER_ROLLS_DEG, PAPER_SPEEDS
 from synth.design.criteria import evaluate_admittance
 from synth.design.parameterization import design_target
 
-__all__ = ["FamilyProblem", "family_problem", "problem_from_grids", "load_plant_family",
+__all__ = ["FamilyProblem", "variant_summary", "family_problem", "problem_from_grids", "load_plant_family",
            "save_union"]
 
 
@@ -159,3 +159,12 @@ def load_plant_family(path: str | None, workers: int = 2) -> FamilyProblem:
     """``--plant-family FILE``: the family problem of a family file (``default``: the
     shipped GSX-R1000 family)."""
     return family_problem(None if path in (None, "", "default") else path, workers=workers)
+
+
+def variant_summary(report: dict[str, Any]) -> dict[str, Any]:
+    """The short form of a :meth:`FamilyProblem.report`: the worst variant, the
+    inadmissible ones and J per variant (what the search and bound commands attach to
+    each design)."""
+    return {"worst_variant": report["worst_variant"], "inadmissible": report["inadmissible"],
+            "variants": [{"variant": r["variant"], "J": r["J"], "stable": r["stable"]}
+                         for r in report["variants"]]}
