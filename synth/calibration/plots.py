@@ -26,7 +26,6 @@ from synth.calibration import parameter_set as ps  # noqa: E402
 from synth.calibration import targets as T  # noqa: E402
 from synth.calibration.linear_models import PlantEvaluator  # noqa: E402
 from synth.calibration.measure import NOMINAL_DAMPER, nyquist_values  # noqa: E402
-from synth.lti import ModelGrid  # noqa: E402
 from synth.calibration.trends import closed_road_gain, roll_tracks
 
 STRAIGHT_SPEEDS = tuple(float(v) for v in np.arange(5.0, 85.1, 2.5))

@@ -34,7 +34,7 @@ import functools
 import itertools
 import json
 import math
-from typing import Iterable, Mapping, Sequence, Union
+from typing import Mapping, Sequence, Union
 
 import networkx as nx
 import numpy as np

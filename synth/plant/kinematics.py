@@ -127,7 +127,7 @@ def _derive():
         "swingarm": origin + R_B * (p11 + ry(swing) * (point("p14") - p11)),
         "rear_wheel": origin + R_B * (p11 + ry(swing) * (point("p7") - p11)),
     }
-    uy, ux, uz, yaw_rate = u[1], u[0], u[2], u[3]
+    uy, ux, yaw_rate = u[1], u[0], u[3]
     w_B = ez * yaw_rate + ex * u[4] + rx(roll) * ey * u[5]
     w_T = w_B + R_B * twist_axis * u[7]
     w_S = w_T + R_T * steer_axis * u[8]

@@ -12,7 +12,7 @@ import numpy as np
 from dataclasses import dataclass
 
 from synth.errors import NotPositiveRealError
-from synth.networks import GraphNetwork, Network, SeriesParallelNetwork, parse
+from synth.networks import Network, SeriesParallelNetwork, parse
 from synth.networks.elements import Kind
 from synth.networks.tree import Element, Node, Parallel, Series, flatten
 from synth.pr import min_real_part

@@ -30,9 +30,9 @@ import numpy as np
 from synth.errors import NotPositiveRealError
 from synth.networks import SeriesParallelNetwork
 from synth.networks.elements import Kind
-from synth.networks.tree import Element, Node, Parallel, Series, flatten, leaves
+from synth.networks.tree import Element, Node, Parallel, Series, flatten
 from synth.realize.bott_duffin import ZERO_RTOL, remove_minimum_real_part
-from synth.realize.rational import (Builder, Immittance, degree, finalize,
+from synth.realize.rational import (Builder, Immittance, finalize,
                                     remove_axis_poles, remove_pole_at_infinity,
                                     remove_resonant_pair)
 from synth.realize.result import Realization, verification_frequencies

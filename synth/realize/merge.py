@@ -30,7 +30,7 @@ import networkx as nx
 import numpy as np
 
 from synth.networks import GraphNetwork, Kind, Network, SeriesParallelNetwork
-from synth.networks.tree import Element, Node, Parallel, Series, flatten, leaves
+from synth.networks.tree import Element, Node, Series, flatten, leaves
 from synth.realize.result import VERIFY_RTOL, Realization, response, verification_frequencies, verify
 
 #: Merged and unmerged networks must agree to this relative error (rounding of the sums).

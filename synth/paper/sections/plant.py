@@ -84,7 +84,7 @@ def _range_check_text(check: dict | None) -> str:
         return " (not checked: the crossings give no range)"
     pts = check["points"]
     inside = [p for p in pts if p["where"] == "inside"]
-    text = (f" (closed-loop eigenvalues at this trim: largest Re λ of the oscillatory modes "
+    text = (" (closed-loop eigenvalues at this trim: largest Re λ of the oscillatory modes "
             + ", ".join(f"{fmt(p['max_real_part'], 3)} 1/s at c = {fmt(p['c'])}" for p in inside)
             + f" inside; {fmt(pts[0]['max_real_part'], 3)} 1/s ({pts[0]['mode']}, "
             f"{fmt(pts[0]['omega'])} rad/s) at c = {fmt(pts[0]['c'])} below and "
