@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 
+from synth.errors import ParameterError
+
 MODES = ("full", "quick", "tiny")
 
 
@@ -78,8 +80,8 @@ def settings_for(mode: str, jobs: int = 2) -> PaperSettings:
 
     Raises
     ------
-    ValueError
-        An unknown mode.
+    ParameterError
+        An unknown mode (a ValueError too).
     """
     if mode == "full":
         return PaperSettings("full", sqp_random_starts=4, sqp_max_iter=100, convex_restarts=5,
@@ -93,4 +95,4 @@ def settings_for(mode: str, jobs: int = 2) -> PaperSettings:
         return PaperSettings("tiny", sqp_random_starts=0, sqp_max_iter=25, convex_restarts=0,
                              orders=(1, 2), search_max_elements=2, search_starts=0,
                              range_rtol=1e-2, search_jobs=1, dpi=60)
-    raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
+    raise ParameterError(f"paper mode must be one of {MODES}, got {mode!r}")

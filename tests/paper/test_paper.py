@@ -279,3 +279,12 @@ def test_wobble_limits_jf_counts_every_tied_worst_case():
     assert wobble_limits_jf({"optimised": {"networks": nets}}).holds is True
     nets["SC-1"]["Jf"].update(modes=["weave"])
     assert wobble_limits_jf({"optimised": {"networks": nets}}).holds is False
+
+
+def test_unknown_paper_mode_is_a_synth_error_naming_the_modes():
+    # it raised a bare ValueError, which the CLI does not turn into a clean message
+    from synth.errors import SynthError
+    from synth.paper.settings import settings_for
+
+    with pytest.raises(SynthError, match="full.*quick.*tiny.*'fast'"):
+        settings_for("fast")
