@@ -16,11 +16,12 @@ Files (all ``np.savez_compressed``, float64, no pickles):
 ``load_default_plant()`` of :mod:`synth.design.plant_source` reads the first file with
 ``ModelGrid.load`` and picks up the ``.fr.npz`` sibling.
 
-Versions (:data:`VERSIONS`): the default files hold plant ``v2`` (issue 18: calibrated
-on the study's damper-only results); ``plant_gsxr1000_v1.npz`` (+ ``.fr.npz``) is the
-previous plant (its Ω grid only; the responses are recomputed on loading), built from
-``gsxr1000_v1_params.json``, loadable as
-``load_artefact("gsxr1000_v1")`` for comparison.
+Versions (:data:`VERSIONS`): the default files hold plant ``v3`` (issue 18: calibrated
+on the study's damper-only results and A, C; docs/calibration.md).  The previous plants
+ship as their Ω grid only (the responses are recomputed on loading), beside their
+parameter files, for comparison: ``plant_gsxr1000_v2.npz`` (``gsxr1000_v2_params.json``,
+``load_artefact("gsxr1000_v2")``) and ``plant_gsxr1000_v1.npz``
+(``gsxr1000_v1_params.json``, ``load_artefact("gsxr1000_v1")``).
 """
 
 from __future__ import annotations
@@ -42,15 +43,14 @@ SCHEMA = "plant_gsxr1000/1"
 GRID_FILE = "plant_gsxr1000.npz"
 STRAIGHT_FILE = "plant_gsxr1000_straight.npz"
 #: Version of the plant the default files hold (written into their metadata).
-CURRENT_VERSION = "v2"
+CURRENT_VERSION = "v3"
 #: Plants loadable by name: the default files are the current version; earlier versions
 #: stay in the package beside their parameter file for comparison (Ω grid + responses).
 VERSIONS = {
     "gsxr1000": (GRID_FILE, ps.PARAMETER_FILE),
     f"gsxr1000_{CURRENT_VERSION}": (GRID_FILE, ps.PARAMETER_FILE),
+    "gsxr1000_v2": ("plant_gsxr1000_v2.npz", "gsxr1000_v2_params.json"),   # no .fr.npz
     "gsxr1000_v1": ("plant_gsxr1000_v1.npz", "gsxr1000_v1_params.json"),   # no .fr.npz
-    # issue 18's plant-v3 candidate (not the default; the lead decides): Ω + responses
-    "gsxr1000_v3_candidate": ("plant_gsxr1000_v3_candidate.npz", "gsxr1000_v3_candidate_params.json"),
 }
 STRAIGHT_SPEEDS = tuple(float(v) for v in np.arange(5.0, 85.1, 2.5))
 
@@ -152,7 +152,8 @@ def load_artefact(name: str = GRID_FILE) -> tuple[ModelGrid, FrequencyResponseSe
     """(grid, design-frequency responses, metadata incl. trims and unreachable points).
 
     ``name``: a file of ``synth/data`` or a plant name of :data:`VERSIONS`
-    (``"gsxr1000"`` = the current version, ``"gsxr1000_v1"`` the previous one)."""
+    (``"gsxr1000"`` = the current version, ``"gsxr1000_v2"`` and ``"gsxr1000_v1"`` the
+    previous ones)."""
     path = ps.data_file(VERSIONS[name][0] if name in VERSIONS else name)
     grid = ModelGrid.load(path)
     fr_path = path.with_name(path.stem + ".fr.npz")

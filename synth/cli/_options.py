@@ -14,7 +14,7 @@ def add_plant_argument(parser: argparse.ArgumentParser) -> None:
         "--plant", default=None, metavar="PLANT",
         help="'synthetic' (test plant on the 560-trim grid), 'synthetic:small' (4x4 grid), a "
              "ModelGrid .npz path (also a 'synth plant export' file), or a parameter set: a "
-             "name (gsxr1000, gsxr1000_v1, sl2001) or a parameter .json file, built over the "
+             "name (gsxr1000, gsxr1000_v2, gsxr1000_v1, sl2001) or a parameter .json file, built over the "
              "560 trims by the plant engine and cached; default: the shipped calibrated "
              "GSX-R1000 plant (synth/data/plant_gsxr1000.npz)")
 

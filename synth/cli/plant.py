@@ -40,7 +40,7 @@ the sl2001 layout.  The steering damper is not part of the plant.
 
 def _common(parser: argparse.ArgumentParser, trim_point: bool = True) -> None:
     parser.add_argument("--params", default="sl2001", metavar="NAME",
-                        help="parameter set: gsxr1000 (the shipped calibrated machine), gsxr1000_v1, "
+                        help="parameter set: gsxr1000 (the shipped calibrated machine, plant v3), gsxr1000_v2, gsxr1000_v1, "
                              "sl2001, a name in synth/data or a JSON path (default sl2001)")
     parser.add_argument("--tyre", default="mfmc", choices=("mfmc", "linear"),
                         help="tyre model (default mfmc, the study's motorcycle Magic Formula)")

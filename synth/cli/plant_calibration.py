@@ -33,7 +33,7 @@ def register_cli(subparsers: argparse._SubParsersAction) -> None:
                      help="optimiser starts: the file's values plus STARTS-1 Latin-hypercube points (seed 0)")
     cal.add_argument("--output", default=None, help="report folder (default reports/calibration)")
     cal.add_argument("--objective", choices=("damper", "published"), default="damper",
-                     help="damper: the study's damper-only results (band, edges, J_t optimum; plant v2, "
+                     help="damper: the study's damper-only results (band, edges, J_t optimum; plants v2 and v3, "
                           "default); published: the published characteristics (plant v1's objective)")
     cal.add_argument("--no-sensitivities", action="store_true", help="skip the identifiability Jacobian")
     cal.add_argument("--workers", type=int, default=2, help="processes for Jacobians (default 2)")

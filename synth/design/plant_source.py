@@ -12,7 +12,7 @@
   to it as ``<stem>.fr.npz`` (``FrequencyResponseSet.save``) is used if present and
   compatible, otherwise the responses are computed once and kept in the disk cache;
 * a parameter set: a name (``gsxr1000`` = the calibrated machine's parameter file,
-  ``gsxr1000_v1``, ``sl2001``, or any ``synth/data/<name>.json`` of the layout) or a path
+  ``gsxr1000_v2``, ``gsxr1000_v1``, ``sl2001``, or any ``synth/data/<name>.json`` of the layout) or a path
   to a parameter JSON file of the sl2001 layout (e.g. an edited copy of
   ``synth/data/gsxr1000_params.json``).  Its 560-trim grid Ω is built by the plant engine
   (:func:`synth.plant.build_grid`, about 18 s on one core, split over the CPUs) and
@@ -91,10 +91,14 @@ def _parameter_plant(spec: str) -> tuple[ModelGrid, FrequencyResponseSet]:
             f"plant {spec!r} is neither 'synthetic', 'synthetic:small', an existing .npz "
             f"file, a parameter-set name nor a parameter .json file ({exc})") from None
     params = load_parameters(str(path))
-    if DEFAULT_PLANT.exists():                      # the shipped grid of the same machine
-        shipped = _load_grid(DEFAULT_PLANT)
-        if shipped.version == grid_version(params):
-            return shipped, _responses_for(shipped, DEFAULT_PLANT)
+    # a shipped grid of the same machine (the default, or an earlier version's
+    # plant_<name>.npz beside its parameter file) is read, not rebuilt
+    named = DEFAULT_PLANT.with_name(f"plant_{path.stem.removesuffix('_params')}.npz")
+    for shipped_path in dict.fromkeys((DEFAULT_PLANT, named)):
+        if shipped_path.exists():
+            shipped = _load_grid(shipped_path)
+            if shipped.version == grid_version(params):
+                return shipped, _responses_for(shipped, shipped_path)
     grid, _ = build_grid(params, PAPER_ROLLS_DEG, PAPER_SPEEDS)
     return grid, frequency_responses(grid)
 

@@ -34,7 +34,7 @@ import numpy as np
 
 from synth.errors import ParameterError
 from synth.lti import version_key
-from synth.plant.kinematics import BODIES, GEOMETRY, POINTS
+from synth.plant.kinematics import BODIES, POINTS
 from synth.plant.tyres import LinearTyre, MagicFormulaMC, PenaltyTyre, TyreModel
 
 #: Freedoms that can be locked (removed) by a parameter set.
@@ -135,7 +135,7 @@ class MotorcycleParameters:
         validate(self)
 
     def geometry_vector(self) -> np.ndarray:
-        """Arguments ``g`` of the generated kinematics, in :data:`GEOMETRY` order."""
+        """Arguments ``g`` of the generated kinematics, in :data:`synth.plant.kinematics.GEOMETRY` order."""
         values = [self.steer_axis_angle]
         for p in POINTS:
             x, z = self.points[p]
@@ -259,7 +259,7 @@ def validate(p: MotorcycleParameters) -> None:
 #: Names users meet for the shipped machines → their packaged parameter files.
 #: ("gsxr1000" is the calibrated machine; ``gsxr1000.json`` holds the published facts the
 #: calibration starts from, not a parameter set.)
-SHIPPED_ALIASES = {"gsxr1000": "gsxr1000_params"}
+SHIPPED_ALIASES = {"gsxr1000": "gsxr1000_params", "gsxr1000_v3": "gsxr1000_params"}
 
 
 def resolve_parameter_file(name: str) -> Path:
@@ -268,9 +268,10 @@ def resolve_parameter_file(name: str) -> Path:
     Parameters
     ----------
     name : str
-        ``gsxr1000`` (and ``gsxr1000_v2``: the shipped calibrated machine) →
-        ``gsxr1000_params.json``, ``gsxr1000_v1`` → ``gsxr1000_v1_params.json``, ``sl2001``
-        → ``sl2001.json``, any ``synth/data/<name>.json``, or an existing ``.json`` path.
+        ``gsxr1000`` (and ``gsxr1000_v3``: the shipped calibrated machine) →
+        ``gsxr1000_params.json``; the previous plants ``gsxr1000_v2`` →
+        ``gsxr1000_v2_params.json`` and ``gsxr1000_v1`` → ``gsxr1000_v1_params.json``;
+        ``sl2001`` → ``sl2001.json``, any ``synth/data/<name>.json``, or an existing ``.json`` path.
 
     Returns
     -------
@@ -287,7 +288,7 @@ def resolve_parameter_file(name: str) -> Path:
             raise ParameterError(f"parameter file {name!r} does not exist")
         return candidate
     folder = Path(str(resources.files("synth") / "data"))
-    for stem in (SHIPPED_ALIASES.get(name, name), name.removesuffix("_v2") + "_params", name):
+    for stem in (SHIPPED_ALIASES.get(name, name), name + "_params", name):
         path = folder / f"{stem}.json"
         if path.exists():
             return path

@@ -1,6 +1,7 @@
-"""Issue 18's A-and-C trial (docs/calibration.md): the evidence that keeps plant v2 shipped.
+"""Issue 18's A-and-C trial (docs/calibration.md): the evidence that led from plant v2 to v3.
 
-* v2 (shipped) has no A: its straight-running wobble at 75 m/s is stable without a damper;
+* v2 (the previous plant) has no A: its straight-running wobble at 75 m/s is stable
+  without a damper;
 * the trial's parameter set (``gsxr1000_ac_trial_params.json``, inside v2's bounds) has A
   and C within the spec's 3 %, wobble unstable at 75 m/s without a damper;
 * what binds: on the trial, straight-running weave loses rule (a) at a smaller damper at
@@ -24,8 +25,8 @@ def trial():
     return PlantEvaluator(ps.parameters_of(ps.load_layout(ps.data_file("gsxr1000_ac_trial_params.json"))))
 
 
-def test_shipped_plant_has_no_A():
-    ev = PlantEvaluator(ps.parameters_of())
+def test_previous_plant_v2_has_no_A():
+    ev = PlantEvaluator(ps.parameters_of(ps.load_layout(ps.data_file("gsxr1000_v2_params.json"))))
     lin = ev.straight([75.0])[0]
     assert T.wobble(lin.modes).eigenvalue.real < 0
     assert math.isnan(nyquist_values(lin)["values"]["A_frequency"])

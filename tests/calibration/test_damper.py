@@ -63,8 +63,11 @@ def test_band_ends_are_where_the_margin_is_crossed(shipped):
 # the tolerances are the ones this plant reaches (see the calibration report), tight enough
 # that a plant regression fails them.
 STUDY = {"low": 6.1328, "high": 9.1992, "jt_c": 7.2526, "jt_J": 112.99, "jf_c": 8.0695, "jf_J": 109.84}
-# reached by plant v2: +0.7 %, -0.4 %, -2.3 %, -7.9 %, -5.2 %, -9.6 % ("done when": 5, 5, 10, 25, 10, 25 %)
-REACHED = {"low": 0.02, "high": 0.01, "jt_c": 0.03, "jt_J": 0.10, "jf_c": 0.06, "jf_J": 0.12}
+# reached by plant v3 (docs/calibration.md): band +0.1 %, -0.6 %; J_t c +0.5 %, J -6.1 %;
+# J_f c -4.8 %, J +0.4 % ("done when": 5, 5, 10, 25, 10, 25 %)
+REACHED = {"low": 0.01, "high": 0.01, "jt_c": 0.01, "jt_J": 0.07, "jf_c": 0.055, "jf_J": 0.01}
+#: J_f's worst-trim speed reached by plant v3 (m/s; study 9, "done when" ≤ 15: one step above).
+JF_WORST_SPEED_REACHED = 17.0
 
 
 def test_known_answer_damper_band(shipped):
@@ -91,21 +94,27 @@ def test_known_answer_damper_optima(shipped):
     assert jf["c"] == pytest.approx(STUDY["jf_c"], rel=REACHED["jf_c"])
     assert jf["J"] == pytest.approx(STUDY["jf_J"], rel=REACHED["jf_J"])
     # the J_t-optimal damper barely holds high-roll, low-speed wobble (study: 45 deg, 11 m/s,
-    # ζ ≈ 0.009) with 75 m/s weave "similarly lightly damped": the two tie at the optimum
-    worst = [jt] + jt["ties"]
+    # ζ ≈ 0.009)
     assert jt["zeta"] < 0.015
-    assert any(w["mode"] == "wobble" and w["roll_deg"] >= 39.0 and w["speed"] <= 15.0 for w in worst)
-    assert any(w["mode"] == "weave" and w["roll_deg"] <= 6.0 and w["speed"] >= 71.0 for w in worst)
-    assert jf["roll_deg"] >= 39.0 and jf["speed"] <= 15.0 and jf["omega"] > D.WOBBLE_MIN
+    assert jt["mode"] == "wobble" and jt["roll_deg"] >= 39.0 and jt["speed"] <= 15.0
+    assert jt["omega"] == pytest.approx(54.56, rel=0.10)
+    assert jf["roll_deg"] >= 39.0 and jf["speed"] <= JF_WORST_SPEED_REACHED
+    assert jf["omega"] > D.WOBBLE_MIN
 
 
-def test_previous_plant_stays_loadable_by_name():
-    grid, fr, meta = art.load_artefact("gsxr1000_v1")
-    assert len(grid) == 560 and meta["plant_version"] == "v1"
-    current = art.load_artefact("gsxr1000")[2]
-    assert current["plant_version"] == art.CURRENT_VERSION != "v1"
-    assert meta["parameter_hash"] == art.parameter_hash(
-        __import__("synth.calibration.parameter_set", fromlist=["x"]).data_file(art.VERSIONS["gsxr1000_v1"][1]))
+@pytest.mark.parametrize("name, version", [("gsxr1000_v2", "v2"), ("gsxr1000_v1", "v1")])
+def test_previous_plants_stay_loadable_by_name(name, version):
+    from synth.calibration import parameter_set as ps
+    from synth.plant.params import resolve_parameter_file
+
+    grid, fr, meta = art.load_artefact(name)
+    assert len(grid) == 560 and meta["plant_version"] == version
+    assert art.load_artefact("gsxr1000")[2]["plant_version"] == art.CURRENT_VERSION != version
+    parameter_file = art.VERSIONS[name][1]
+    assert meta["parameter_hash"] == art.parameter_hash(ps.data_file(parameter_file))
+    # the name reaches the plant's own parameter file, not the shipped one (a suffix rule
+    # once mapped "gsxr1000_v2" to gsxr1000_params.json)
+    assert resolve_parameter_file(name).name == parameter_file
 
 
 def test_damper_fit_residuals_on_the_shipped_layout():

@@ -115,6 +115,11 @@ def test_relaxation_scale_scales_the_relaxation_length(layout):
 def test_shipped_file_is_the_builder_output_up_to_calibrated_values(layout):
     built = ps.build_layout()
     for path, info in layout["provenance"].items():
+        if path == "masses_kg.main_frame_Mmain":
+            # known through the machine's total: plant v3 fits the front unsprung mass and
+            # takes it from the main frame (synth.calibration.v3_fit.keep_total_mass)
+            assert sum(layout["masses_kg"].values()) == pytest.approx(sum(built["masses_kg"].values()))
+            continue
         if info["status"] != "calibrated" and path not in ps.DERIVED_PATHS:
             assert ps.get_path(layout, path) == pytest.approx(ps.get_path(built, path)), path
         if info["status"] == "calibrated":

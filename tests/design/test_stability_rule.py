@@ -217,7 +217,7 @@ def test_a_spurious_slow_eigenvalue_of_the_fast_path_is_confirmed_away():
     from synth.design.closed_loop import closed_loop_hessenberg, hessenberg_eigenvalues
 
     d = json.loads((DATA.parent / "padded_degree5_design.json").read_text())
-    grid, _ = load_plant(None)
+    grid, _ = load_plant("gsxr1000_v2")              # the plant it was found on
     i = int(np.flatnonzero((grid.roll_deg == d["trim"][0]) & (grid.speed == d["trim"][1]))[0])
     sub = grid.subset([i])
     num, den = np.array(d["num"]), np.array(d["den"])

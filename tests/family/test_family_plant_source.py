@@ -21,6 +21,19 @@ def test_the_calibrated_parameter_set_by_name_is_the_shipped_plant():
     assert np.array_equal(grid.A, shipped.A) and len(fr) == 560
 
 
+@pytest.mark.parametrize("name", ["gsxr1000_v2", "gsxr1000_v1"])
+def test_an_earlier_plant_by_name_is_its_shipped_grid_not_a_rebuild(name, monkeypatch):
+    # only the default grid was looked up: an earlier version's name rebuilt Ω (18 s+)
+    def no_build(*args, **kwargs):
+        raise AssertionError("the plant engine was asked to build a shipped plant")
+
+    monkeypatch.setattr(plant_source, "build_grid", no_build)
+    grid, fr = load_plant(name)
+    shipped = ModelGrid.load(ps.data_file(f"plant_{name}.npz"))
+    assert grid.version == shipped.version != ModelGrid.load(ps.data_file("plant_gsxr1000.npz")).version
+    assert np.array_equal(grid.A, shipped.A) and len(fr) == 560
+
+
 @pytest.mark.slow        # a fresh cache derives the kinematics code first (~30 s)
 def test_an_edited_parameter_file_is_built_by_the_engine_and_cached(tmp_path, monkeypatch):
     monkeypatch.setenv("SYNTH_CACHE_DIR", str(tmp_path / "cache"))

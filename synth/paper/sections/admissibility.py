@@ -5,6 +5,8 @@ Two earlier sets of headline numbers are kept in ``synth/data/headline_before_ru
 with their provenance: the report at commit 4697a96 (the former rule: |Im λ| > 1 rad/s
 modes in the open left half-plane only; plant v1), and a quick run of the hardened rule
 on plant v1, so that the rule's effect is shown apart from the plant's recalibration.
+A third set is the report at commit 3c3c413 (the hardened rule on plant v2, the shipped
+plant before plant v3), so the table also shows what the last recalibration moved.
 """
 
 from __future__ import annotations
@@ -92,20 +94,26 @@ def run(ctx: PaperContext) -> str:
     before = before_numbers()
     now = headline_numbers(ctx.results)
     ruled = before.get("rule_on_v1", {})
+    on_v2 = before.get("rule_on_v2", {})
     moved = []
     for key, old in before["numbers"].items():
         mid, new = ruled.get("numbers", {}).get(key), now.get(key)
-        moved.append([key, old, mid, _change(old, mid), new])
+        v2 = on_v2.get("numbers", {}).get(key)
+        moved.append([key, old, mid, _change(old, mid), v2, new, _change(v2, new)])
     parts.append(ctx.table(Table(
-        "stability_rule_moves", "How the headline numbers moved: the hardened rule, then plant v2",
+        "stability_rule_moves",
+        "How the headline numbers moved: the hardened rule, then plants v2 and v3",
         ["quantity", f"former rule, plant v1 ({before['code']})",
          f"hardened rule, plant v1 ({ruled.get('code', '—')})", "change by the rule (%)",
-         "this run"], moved,
+         f"hardened rule, plant v2 ({on_v2.get('code', '—')})", "this run",
+         "change from plant v2 (%)"], moved,
         note=f"Former rule: {before['provenance']} Hardened rule on plant v1: "
-             f"{ruled.get('provenance', 'not measured')} This run: the hardened rule on this "
+             f"{ruled.get('provenance', 'not measured')} Plant v2: "
+             f"{on_v2.get('provenance', 'not measured')} This run: the hardened rule on this "
              f"run's plant ({ctx.plant.get('description', '')}). The search's best network "
              f"was `{before['search_best_network']}`, then "
-             f"`{ruled.get('search_best_network', '—')}`; now "
+             f"`{ruled.get('search_best_network', '—')}`, then "
+             f"`{on_v2.get('search_best_network', '—')}`; now "
              f"`{(ctx.results.get('search', {}).get('results') or [{}])[0].get('network')}`."),
         "admissibility"))
     ctx.results["admissibility"] = json_safe({"rule": rule.to_dict(), "verdicts": verdicts,
@@ -113,6 +121,7 @@ def run(ctx: PaperContext) -> str:
                                               "proposed_not_admissible": failing,
                                               "moved": {r[0]: {"before": r[1], "rule_on_v1": r[2],
                                                                "rule_change_percent": r[3],
-                                                               "now": r[4]}
+                                                               "rule_on_v2": r[4], "now": r[5],
+                                                               "plant_change_percent": r[6]}
                                                         for r in moved}})
     return "\n".join(parts)
