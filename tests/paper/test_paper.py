@@ -288,3 +288,23 @@ def test_unknown_paper_mode_is_a_synth_error_naming_the_modes():
 
     with pytest.raises(SynthError, match="full.*quick.*tiny.*'fast'"):
         settings_for("fast")
+
+
+def test_plant_sensitivity_probes_do_not_warn_of_unrealisable_wheels():
+    # a 0.01 % rise of a thin-disc wheel's spin inertia printed a RealisabilityWarning
+    # during every paper run
+    import warnings
+
+    from synth.calibration.parameter_set import parameters_of
+    from synth.paper.sections.robustness import _quiet
+    from synth.plant.params import RealisabilityWarning
+    from synth.plant.perturb import read, with_values
+
+    params = parameters_of()
+    spin = read(params, "front.spin_inertia")
+    probe = lambda values: with_values(params, values)  # noqa: E731
+    with pytest.warns(RealisabilityWarning):
+        probe({"front.spin_inertia": spin * 1.0001})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        _quiet(probe)({"front.spin_inertia": spin * 1.0001})

@@ -4,6 +4,8 @@ networks' parameters (Figs 24 and 29 analogues) and to the machine's own front-e
 
 from __future__ import annotations
 
+import warnings
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -17,6 +19,7 @@ from synth.design.robustness import (  # noqa: E402
 from synth.errors import SynthError  # noqa: E402
 from synth.paper.context import PaperContext, json_safe  # noqa: E402
 from synth.paper.tables import Table, fmt  # noqa: E402
+from synth.plant.params import RealisabilityWarning  # noqa: E402
 from synth.plant.perturb import read, trim_builder  # noqa: E402
 from synth.plant.synthetic import SyntheticParameters, synthetic_grid  # noqa: E402
 
@@ -137,6 +140,17 @@ def _sensitivities(ctx: PaperContext, numbers: dict) -> list[str]:
     return parts
 
 
+def _quiet(build):
+    """``build`` without the realisability warning: the sensitivity steps are derivative
+    probes (a 0.01 % rise), not machines, and a thin-disc wheel's spin inertia raised alone
+    breaks I₁ + I₂ ≥ I₃ by exactly that much."""
+    def quiet_build(values):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RealisabilityWarning)
+            return build(values)
+    return quiet_build
+
+
 def _front_end_builder(ctx: PaperContext, roll: float, speed: float):
     """(build, base values, labels) of the plant's front-end parameters at one trim, or None
     for a plant that carries no parameters (a ModelGrid file)."""
@@ -146,7 +160,7 @@ def _front_end_builder(ctx: PaperContext, roll: float, speed: float):
         params = parameters_of()
         labels = FRONT_END
         base = {n: read(params, n) for n in labels}
-        raw = trim_builder(params, roll, speed)
+        raw = _quiet(trim_builder(params, roll, speed))
     elif ctx.plant["kind"] == "synthetic":
         from dataclasses import asdict
 
