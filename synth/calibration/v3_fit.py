@@ -16,19 +16,24 @@ main frame, whose total is a known value).
 from __future__ import annotations
 
 import copy
+import json
 import math
+import time
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from synth.calibration import damper as D
 from synth.calibration import damper_fit as F
 from synth.calibration import parameter_set as ps
 from synth.calibration.artefact import build_points
 from synth.calibration.calibrate import DAMPER_FIT_PARAMETERS
 from synth.calibration.damper import STUDY, DamperLoop, jf_optimum
 from synth.calibration.linear_models import PlantEvaluator
-from synth.errors import SynthError
-from synth.lti import FrequencyResponseSet, design_frequencies
+from synth.calibration.measure import measure
+from synth.errors import ParameterError, SynthError
+from synth.lti import PAPER_ROLLS_DEG, PAPER_SPEEDS, FrequencyResponseSet, design_frequencies
 
 #: The machine's total mass with the 72 kg rider (kg): 205 kg ready to ride + 72 kg.
 TOTAL_MASS_KG = 277.0
@@ -174,3 +179,236 @@ PREFIT_PARAMETERS = (
     "tyres_motorcycle_magic_formula.relaxation_scale.rear", "aerodynamics.drag_area_CDA_m2",
     "masses_kg.front_suspension_body_Mff_sus", "points_m.p10_centre_of_mass_rider_upper_body.z",
 )
+
+
+
+
+# --------------------------------------------------------------------------------------
+# v3b: J_f's worst trim at high roll and <= 15 m/s (docs/calibration.md, "v3b")
+
+#: Parameter file of the v3 candidate (the starting point of every v3b probe).
+V3_FILE = "gsxr1000_v3_candidate_params.json"
+#: Parameter file of v3b.
+V3B_FILE = "gsxr1000_v3b_params.json"
+#: v3b = the v3 candidate with these two values changed (provenance path -> value): the
+#: main frame's product of inertia back to its starting estimate (v2's and the A-and-C
+#: trial's 2.0 kg·m²), which moves the 45 deg wobble's J_f peak from 17 to 15 m/s but
+#: raises the 75 m/s weave's upper critical damper above the low-speed cap at (18 deg,
+#: 7 m/s); the rear relaxation scale 1.289 -> 1.37, which brings that damper back below
+#: the cap (docs/calibration.md, "v3b").
+V3B_CHANGES = {
+    "inertias_kgm2.main_frame.Ixz": 2.0,
+    "tyres_motorcycle_magic_formula.relaxation_scale.rear": 1.37,
+}
+#: Why each value of :data:`V3B_CHANGES` moved (the provenance's ``calibration_reason``).
+V3B_REASONS = {
+    "inertias_kgm2.main_frame.Ixz": (
+        "v3b (docs/calibration.md, 'v3b'): 2.0, back to its starting estimate (v3 candidate "
+        "1.064): moves the 45 deg wobble's J_f peak from 17 to 15 m/s"),
+    "tyres_motorcycle_magic_formula.relaxation_scale.rear": (
+        "v3b (docs/calibration.md, 'v3b'): 1.37 (v3 candidate 1.2891): restores the 75 m/s "
+        "weave's critical damper below the low-speed cap at (18 deg, 7 m/s) after Ixz 2.0; "
+        "sigma 0.26 m at low speed, 0.52 m at 75 m/s"),
+}
+#: Speeds (m/s) of the quick J_f-shape probe at high roll.
+JF_PROBE_SPEEDS = (7.0, 9.0, 11.0, 13.0, 15.0, 17.0, 19.0, 21.0)
+#: The v3 candidate's J_f-optimal damper above its highest wobble critical damper at 45 deg
+#: (7.679 - 6.138 N·m·s/rad): :func:`jf_shape` also reports J_f there.
+JF_OFFSET = 1.54
+
+
+def v3_layout(changes: dict[str, Any] | None = None, base: str = V3_FILE) -> dict[str, Any]:
+    """The v3 candidate's layout (with :data:`NEW_BOUNDS`) with ``changes`` (provenance
+    path → value) applied, total mass kept and derived values redone.
+
+    Raises
+    ------
+    ParameterError
+        (from the bounds check) if a changed value leaves its provenance bounds.
+    """
+    lay = with_bounds(ps.load_layout(ps.data_file(base)))
+    for path, value in (changes or {}).items():
+        info = lay["provenance"].get(path, {})
+        lo, hi = info.get("bounds", (-math.inf, math.inf))
+        if not lo <= value <= hi:
+            raise ParameterError(f"{path} = {value} is outside its provenance bounds [{lo}, {hi}]")
+        ps.set_path(lay, path, value)
+    return keep_total_mass(lay)
+
+
+def jf_per_trim(fr, c: float) -> tuple[np.ndarray, np.ndarray]:
+    """J_f of the damper ``c`` (N·m·s/rad) per trim of ``fr`` and the index of the design
+    frequency where each trim's maximum lies (the measure of
+    :func:`synth.calibration.damper.jf_value`, per trim)."""
+    d = 1.0 + 1j * fr.omega[None, :] * c * fr.G
+    val = np.maximum(np.abs(fr.P11 / d), D.GAMMA / np.abs(d))
+    return val.max(axis=1), val.argmax(axis=1)
+
+
+def jf_shape(layout: dict[str, Any], c: float, roll: float = 45.0,
+             speeds=JF_PROBE_SPEEDS) -> dict[str, Any]:
+    """Quick probe (≈ 10 s on one core) of where J_f peaks at high roll.
+
+    Returns, at damper ``c`` (N·m·s/rad), J_f per trim at ``roll`` (deg) over ``speeds``
+    (m/s) (``jf``) and the speed of its peak (``peak_speed``, m/s); the same at the
+    highest wobble critical damper plus :data:`JF_OFFSET` (``c_rel``, ``jf_rel``,
+    ``peak_speed_rel``); the wobble's lower critical damper per speed (``c_low``,
+    N·m·s/rad, rule (a)); and the upper critical dampers at (0°, 65/69/75 m/s) and at the
+    low-speed cap (18°, 7 m/s) (``c_high_other``)."""
+    params = ps.parameters_of(layout)
+    grid = build_points(params, (roll,), speeds)[0]
+    fr = FrequencyResponseSet.from_grid(grid, design_frequencies())
+    keys = list(zip(map(float, grid.roll_deg), map(float, grid.speed)))
+    crit = F.critical_dampers(DamperLoop([grid.model(i) for i in range(len(grid))], keys))
+    ev = PlantEvaluator(params)
+    other = ev.turning((0.0,), (65.0, 69.0, 75.0))
+    other.update(ev.turning((18.0,), (7.0,)))
+    okeys = sorted(other)
+    ocrit = F.critical_dampers(DamperLoop([other[k].model for k in okeys], okeys))
+    c_low = np.array([crit[k][0] for k in keys])
+    c_rel = float(c_low.max()) + JF_OFFSET
+    per, _ = jf_per_trim(fr, c)
+    per_rel, _ = jf_per_trim(fr, c_rel)
+    return {"jf": per, "peak_speed": float(fr.speed[int(np.argmax(per))]),
+            "c_rel": c_rel, "jf_rel": per_rel,
+            "peak_speed_rel": float(fr.speed[int(np.argmax(per_rel))]),
+            "c_low": c_low, "c_high_other": {k: float(ocrit[k][2]) for k in okeys}}
+
+
+def jf_ties(fr, c: float, rtol: float = 0.02) -> list[tuple[float, float, float, float]]:
+    """Trims whose J_f at damper ``c`` (N·m·s/rad) is within ``rtol`` of the worst, worst
+    first: (roll deg, speed m/s, J_f, frequency rad/s of its peak).
+
+    The damper's J_f optimum is a minimax over c of a decreasing branch (the high-roll,
+    low-speed wobble) and an increasing one (the 75 m/s weave), so it has two active
+    trims of equal J_f; which one :func:`synth.calibration.damper.jf_optimum` names is
+    decided by the last digits of its minimiser (cf. J_t's ties,
+    :data:`synth.calibration.damper.TIE_RTOL`)."""
+    per, arg = jf_per_trim(fr, c)
+    order = np.argsort(-per)
+    return [(float(fr.roll_deg[i]), float(fr.speed[i]), round(float(per[i]), 3),
+             round(float(fr.omega[arg[i]]), 2)) for i in order if per[i] >= per[order[0]] * (1 - rtol)]
+
+
+def full_targets(layout: dict[str, Any]) -> dict[str, Any]:
+    """Every target on the full 560-trim grid Ω (≈ 20 s on one core): the damper
+    characteristics (:func:`synth.calibration.damper.target_values`), the straight-running
+    targets (:func:`synth.calibration.measure.measure`), and ``jf_ties``
+    (:func:`jf_ties` at the J_f optimum)."""
+    params = ps.parameters_of(layout)
+    grid = build_points(params, PAPER_ROLLS_DEG, PAPER_SPEEDS)[0]
+    fr = FrequencyResponseSet.from_grid(grid, design_frequencies())
+    ch = D.characteristics(grid, fr)
+    out: dict[str, Any] = dict(D.target_values(ch))
+    out.update(measure(PlantEvaluator(params), feasibility=False).values)
+    if ch["jf"]:
+        out["jf_ties"] = jf_ties(fr, ch["jf"]["c"])
+    return out
+
+
+def probe(changes: dict[str, Any] | None = None, full: bool = True, c: float = 7.68,
+          log: str | Path | None = None, note: str = "") -> dict[str, Any]:
+    """The v3b driver: the v3 candidate with ``changes`` (provenance path → value), measured
+    on the full grid (:func:`full_targets`, ``full=True``) or by the quick high-roll probe
+    (:func:`jf_shape` at damper ``c``, N·m·s/rad); the record (changes, results, seconds)
+    is appended as one JSON line to ``log`` if given."""
+    t0 = time.time()
+    lay = v3_layout(changes)
+    if full:
+        res = full_targets(lay)
+    else:
+        r = jf_shape(lay, c)
+        res = {"c": c, **{k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in r.items()
+                          if k != "c_high_other"},
+               "c_high_other": {str(k): v for k, v in r["c_high_other"].items()}}
+    rec = {"changes": dict(changes or {}), "full": full, "results": res,
+           "seconds": round(time.time() - t0, 1), "note": note}
+    if log is not None:
+        with open(log, "a") as fh:
+            fh.write(json.dumps(rec, default=float) + "\n")
+    return rec
+
+
+def v3b_layout(measured: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The v3b parameter set: the v3 candidate with :data:`V3B_CHANGES`, provenance updated
+    (status ``calibrated``, a ``calibration_reason`` each, the v3 candidate's value as
+    ``v3_candidate_value``) and, if ``measured`` (:func:`full_targets` of this layout) is
+    given, a ``calibration.issue18_v3b`` record of it."""
+    v3 = v3_layout()
+    lay = v3_layout(V3B_CHANGES)
+    for path in V3B_CHANGES:
+        info = lay["provenance"][path]
+        info["status"] = "calibrated"
+        info["source"] = "synth.calibration.v3_fit (v3b: two values changed from the v3 candidate)"
+        info["calibration_reason"] = V3B_REASONS[path]
+        info["v3_candidate_value"] = ps.get_path(v3, path)
+    lay["provenance_summary"] = (
+        "NOT the shipped plant: plant v3b of issue 18 (docs/calibration.md, 'v3b'): the v3 "
+        "candidate with the main frame's Ixz 2.0 kg m^2 and the rear relaxation scale 1.37, "
+        "for the lead to decide on. Meets every 'done when' item of issue 18 on the full grid "
+        "(J_f's worst trim (45 deg, 15 m/s), a tie with weave (0 deg, 75 m/s)). Suzuki "
+        "GSX-R1000 (2001-2004) with a 72 kg rider in the layout of the Sharp & Limebeer "
+        "(2001) model (synth/data/sl2001.json). Known values from synth/data/gsxr1000.json; "
+        "the rest estimated (one-line reason each) and the calibrated ones fitted by "
+        "synth.calibration to the published characteristics of the study (spec). See "
+        "'provenance'.")
+    rec = {"note": "the v3 candidate with synth.calibration.v3_fit.V3B_CHANGES (one-at-a-time "
+                   "probes and a short hand scan, docs/calibration.md 'v3b'); total mass kept",
+           "changes": dict(V3B_CHANGES)}
+    if measured is not None:
+        rec["full_grid"] = measured
+    lay["calibration"]["issue18_v3b"] = rec
+    return lay
+
+
+def write_v3b(path: str | Path | None = None) -> dict[str, Any]:
+    """Measure v3b on the full grid and write its parameter file (default
+    ``synth/data/`` :data:`V3B_FILE`, through :func:`~synth.calibration.parameter_set.write_layout`,
+    which checks every value against its provenance bounds); returns the measurement."""
+    measured = full_targets(v3b_layout())
+
+    def clean(v):
+        if isinstance(v, float):
+            return round(v, 4) if math.isfinite(v) else None
+        return v
+
+    ps.write_layout(v3b_layout({k: clean(v) for k, v in measured.items()}),
+                    ps.data_file(V3B_FILE) if path is None else Path(path))
+    return measured
+
+
+#: Trims of :func:`jf_dense_check`: the high-roll wobble branch and the weave branch of
+#: the J_f optimum.
+DENSE_ROLLS = (39.0, 42.0, 45.0)
+DENSE_SPEEDS = (7.0, 9.0, 11.0, 13.0, 15.0, 17.0, 19.0, 21.0)
+DENSE_WEAVE_SPEEDS = (65.0, 69.0, 71.0, 73.0, 75.0)
+
+
+def jf_dense_check(layout: dict[str, Any], points: int = 2000) -> dict[str, Any]:
+    """An independent check of J_f's worst trim (≈ 15 s): the J_f optimum on the trims of
+    :data:`DENSE_ROLLS` × :data:`DENSE_SPEEDS` and (0°, :data:`DENSE_WEAVE_SPEEDS`), once on
+    the 100 design frequencies (the definition) and once on ``points`` log-spaced
+    frequencies over the same range (the design grid samples a lightly damped wobble's
+    resonance peak at ≈ 1.3 % spacing, so its J_f per trim is a lower bound).
+
+    Returns per grid (``design``, ``dense``): the optimum's c (N·m·s/rad) and J_f, and the
+    J_f per trim there, worst first (roll deg, speed m/s, J_f)."""
+    params = ps.parameters_of(layout)
+    g1 = build_points(params, DENSE_ROLLS, DENSE_SPEEDS)[0]
+    g2 = build_points(params, (0.0,), DENSE_WEAVE_SPEEDS)[0]
+    w = design_frequencies()
+    out = {}
+    for name, om in (("design", w), ("dense", np.geomspace(w.min(), w.max(), points))):
+        frs = [FrequencyResponseSet.from_grid(g, om) for g in (g1, g2)]
+
+        def worst(c):
+            return max(float(jf_per_trim(fr, c)[0].max()) for fr in frs)
+
+        c = D._argmin_1d(worst, 6.0, 9.2)
+        rows = []
+        for fr in frs:
+            per = jf_per_trim(fr, c)[0]
+            rows += [(float(r), float(s), round(float(j), 2)) for r, s, j in zip(fr.roll_deg, fr.speed, per)]
+        rows.sort(key=lambda t: -t[2])
+        out[name] = {"c": c, "J": worst(c), "per_trim": rows}
+    return out
