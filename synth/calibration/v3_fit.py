@@ -11,6 +11,11 @@ This module adds them to the fitted set (:data:`V3_FIT_PARAMETERS`) and fits
 subset plus straight running at :data:`STRAIGHT_SPEEDS`, with the machine's total mass
 kept (:func:`keep_total_mass`: mass given to the front unsprung body is taken from the
 main frame, whose total is a known value).
+
+v3b (``docs/calibration.md``, "v3b"): the candidate with :data:`V3B_CHANGES`, found by the
+probes :func:`jf_shape` and :func:`probe`, checked by :func:`full_targets` and
+:func:`jf_dense_check`, written by :func:`write_v3b`; :func:`v3b_residuals` is the
+(stalled) fit of the (45 deg, 9 m/s) variant's trade-off.
 """
 
 from __future__ import annotations
@@ -366,6 +371,20 @@ def write_v3b(path: str | Path | None = None) -> dict[str, Any]:
     ``synth/data/`` :data:`V3B_FILE`, through :func:`~synth.calibration.parameter_set.write_layout`,
     which checks every value against its provenance bounds); returns the measurement."""
     measured = full_targets(v3b_layout())
+    dense = jf_dense_check(v3b_layout())
+    measured["jf_dense_check"] = {
+        k: {"c": round(v["c"], 4), "J": round(v["J"], 3),
+            "worst_high_roll_trims": [t for t in v["per_trim"] if t[0] >= 39.0][:3]}
+        for k, v in dense.items()}
+    def lead(name):
+        (r1, s1, j1), (r2, s2, j2) = measured["jf_dense_check"][name]["worst_high_roll_trims"][:2]
+        return f"({r1:g}, {s1:g}) {100 * (j1 / j2 - 1):.1f} % above ({r2:g}, {s2:g})"
+
+    measured["caveats"] = (
+        "J_f's optimum is a tie of the high-roll wobble branch and the weave branch (jf_ties): the "
+        "trim damper.jf_optimum names is decided by its minimiser's last digits. On the wobble "
+        f"branch, on the 100 design frequencies (the definition): {lead('design')}; on a "
+        f"2000-point frequency grid: {lead('dense')} (jf_dense_check)")
 
     def clean(v):
         if isinstance(v, float):
@@ -412,3 +431,79 @@ def jf_dense_check(layout: dict[str, Any], points: int = 2000) -> dict[str, Any]
         rows.sort(key=lambda t: -t[2])
         out[name] = {"c": c, "J": worst(c), "per_trim": rows}
     return out
+
+
+#: Values of the v3b fit (:func:`v3b_residuals`), from v3b: the steer body's yaw inertia
+#: and the front relaxation (which, lowered together, move the 45 deg wobble's J_f peak
+#: to low speed), the aerodynamic centre's height and the main frame's yaw inertia (A's
+#: frequency and the wobble onset), the rear relaxation (the 75 m/s weave edge) and the
+#: twist damping (the band's lower end).
+V3B_FIT_PARAMETERS = (
+    "inertias_kgm2.front_steer_body.Izz",
+    "tyres_motorcycle_magic_formula.relaxation_scale.front",
+    "points_m.p1_aerodynamic_centre_of_pressure.z",
+    "inertias_kgm2.main_frame.Izz",
+    "tyres_motorcycle_magic_formula.relaxation_scale.rear",
+    "compliances.frame_twist_damping_Nms_per_rad",
+)
+#: Names of :func:`v3b_residuals`' entries, in order.
+V3B_RESIDUALS = ("band_low", "weave_c75", "cap_margin", "slope", "A_omega", "C_omega",
+                 "onset", "wobble_max", "A_value", "jf_margin_design", "jf_margin_dense",
+                 "jf_c", "jf_J")
+
+
+def _jf_margin(per_trim: list[tuple[float, float, float]]) -> float:
+    """log of (worst J_f at ≥ 39 deg and ≤ 15 m/s) / (worst at ≥ 39 deg and > 15 m/s)."""
+    slow = max(j for r, s, j in per_trim if r >= 39.0 and s <= 15.0)
+    fast = max(j for r, s, j in per_trim if r >= 39.0 and s > 15.0)
+    return math.log(slow / fast)
+
+
+def v3b_measures(layout: dict[str, Any]) -> dict[str, float]:
+    """The quantities of :func:`v3b_residuals` on a subset (≈ 5 s): the 45 deg wobble's
+    highest lower critical damper (the band's lower end, N·m·s/rad), the 75 m/s weave's
+    upper critical damper and the low-speed cap at (18 deg, 7 m/s), the weave curve's
+    slope, A's and C's frequencies and A's value, the wobble onset and highest frequency,
+    the J_f optimum on :func:`jf_dense_check`'s trims and its worst-trim margins
+    (:func:`_jf_margin`, > 0: the worst wobble trim is at ≤ 15 m/s) on both frequency grids."""
+    lay = keep_total_mass(copy.deepcopy(layout))
+    params = ps.parameters_of(lay)
+    g = build_points(params, (45.0,), (9.0, 11.0, 13.0, 15.0, 17.0, 19.0))[0]
+    keys = list(zip(map(float, g.roll_deg), map(float, g.speed)))
+    crit = F.critical_dampers(DamperLoop([g.model(i) for i in range(len(g))], keys))
+    ev = PlantEvaluator(params)
+    cap_trim = ev.turning((18.0,), (7.0,))[(18.0, 7.0)]
+    cap = F.critical_dampers(DamperLoop([cap_trim.model], [(18.0, 7.0)]))[(18.0, 7.0)][2]
+    sw = straight_weave_curve(lay)
+    m = measure(ev, feasibility=False).values
+    d = jf_dense_check(lay)
+    return {"band_low": max(v[0] for v in crit.values()), "weave_c75": float(sw["c_high"][-1]),
+            "cap": cap, "slope": sw["slope"], "A_omega": sw["A_omega"], "C_omega": sw["C_omega"],
+            "onset": m["wobble_onset_speed"], "wobble_max": m["wobble_frequency_max"],
+            "A_value": m["A_value"], "jf_c": d["design"]["c"], "jf_J": d["design"]["J"],
+            "jf_margin_design": _jf_margin(d["design"]["per_trim"]),
+            "jf_margin_dense": _jf_margin(d["dense"]["per_trim"])}
+
+
+def v3b_residuals(layout: dict[str, Any]) -> np.ndarray:
+    """Residuals (:data:`V3B_RESIDUALS`) of the v3b fit on :func:`v3b_measures`: band's
+    lower end 6.1328 (1 %), 75 m/s weave edge 9.12 (1 %) at least 0.1 below the low-speed
+    cap (hinge, 0.02) with the weave curve falling to 75 m/s (slope ≤ −0.05, hinge 0.05),
+    A and C 47.6 / 28.36 rad/s (1.5 %), onset 25 m/s (1), wobble ≤ 57 rad/s (hinge, 0.5),
+    A's value −0.18 (0.02), J_f's worst-trim margins ≥ 0.03 on both frequency grids (hinge,
+    0.01), J_f's c 8.0695 (5 %) and J_f 109.84 (10 %); 10 each if a trim fails."""
+    try:
+        x = v3b_measures(layout)
+    except (SynthError, ValueError, np.linalg.LinAlgError):
+        return np.full(len(V3B_RESIDUALS), 10.0)
+
+    def f(v, default=5.0):
+        return v if math.isfinite(v) else default
+
+    r = [(x["band_low"] - 6.1328) / 0.061, (x["weave_c75"] - 9.12) / 0.091,
+         max(0.0, 0.1 - (x["cap"] - x["weave_c75"])) / 0.02, max(0.0, x["slope"] + 0.05) / 0.05,
+         (x["A_omega"] - 47.6) / 0.71, (x["C_omega"] - 28.36) / 0.43, (x["onset"] - 25.0) / 1.0,
+         max(0.0, x["wobble_max"] - 57.0) / 0.5, (x["A_value"] + 0.18) / 0.02,
+         max(0.0, 0.03 - x["jf_margin_design"]) / 0.01, max(0.0, 0.03 - x["jf_margin_dense"]) / 0.01,
+         (x["jf_c"] - 8.0695) / 0.40, math.log(x["jf_J"] / 109.84) / 0.1]
+    return np.array([f(v) for v in r])
