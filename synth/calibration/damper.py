@@ -222,10 +222,40 @@ def jf_value(fr, c: float, gamma: float = GAMMA) -> tuple[float, int, int]:
 
 
 def jf_optimum(fr, lo: float, hi: float) -> dict[str, Any]:
+    """The J_f-optimal damper in [lo, hi] (N·m·s/rad), its worst trim and frequency, and the
+    trims within :data:`TIE_RTOL` of J_f there (``ties``): the optimum of this 1-D minimax
+    problem is where a falling branch (high-roll wobble) meets a rising one (high-speed
+    weave), so which of the two is the argmax is decided by the minimiser's last digits."""
     c = _argmin_1d(lambda x: jf_value(fr, x)[0], lo, hi)
     J, m, j = jf_value(fr, c)
+    d = 1.0 + 1j * fr.omega[None, :] * c * fr.G
+    F = np.maximum(np.abs(fr.P11 / d), GAMMA / np.abs(d))
+    per = F.max(axis=1)
+    ties = []
+    for i in np.flatnonzero(per >= J * (1 - TIE_RTOL)):
+        if i == m:
+            continue
+        w = float(fr.omega[int(np.argmax(F[i]))])
+        ties.append({"roll_deg": float(fr.roll_deg[i]), "speed": float(fr.speed[i]), "omega": w,
+                     "mode": mode_name(w), "J": float(per[i])})
     return {"c": c, "J": J, "roll_deg": float(fr.roll_deg[m]), "speed": float(fr.speed[m]),
-            "omega": float(fr.omega[j])}
+            "omega": float(fr.omega[j]), "mode": mode_name(float(fr.omega[j])), "ties": ties}
+
+
+def as_the_study_reports(optimum: dict[str, Any] | None) -> dict[str, Any] | None:
+    """A J_t or J_f optimum with its worst case as the study reports it: at a tie (see
+    :data:`TIE_RTOL`) the wobble, the study's subject ("the optimal damper barely holds
+    low-speed, high-roll wobble"); the other tied trims stay listed in ``ties``."""
+    if not optimum or optimum.get("mode") == "wobble":
+        return optimum
+    wobble = [t for t in optimum.get("ties", []) if t["mode"] == "wobble"]
+    if not wobble:
+        return optimum
+    keys = ("roll_deg", "speed", "omega", "mode")
+    first = max(wobble, key=lambda t: t["J"])
+    argmax = {**{k: optimum[k] for k in keys}, "J": optimum["J"]}
+    others = [t for t in optimum["ties"] if t is not first] + [argmax]
+    return {**optimum, **{k: first[k] for k in keys}, "ties": others}
 
 
 def characteristics(grid, fr=None) -> dict[str, Any]:
@@ -258,12 +288,9 @@ def target_values(ch: dict[str, Any]) -> dict[str, float]:
         out[f"damper_{end}_edge_frequency"] = e["omega"] if e else nan
         out[f"damper_{end}_edge_is_{mode}"] = float(e["mode"] == mode) if e else nan
     out["damper_rule_b_margin"] = b.get("rule_b_margin", nan)
-    if jt and jt["mode"] != "wobble":
-        # at a tie (the minimax optimum of a 1-D problem) the wobble is the one reported, as
-        # the study reports its J_t optimum's worst case; the report lists every tie
-        wob = [t for t in jt.get("ties", []) if t["mode"] == "wobble"]
-        if wob:
-            jt = {**jt, **{k: wob[0][k] for k in ("roll_deg", "speed", "omega")}}
+    # at a tie (the minimax optimum of a 1-D problem) the wobble is the one reported, as
+    # the study reports its optima's worst cases; the report lists every tie
+    jt, jf = as_the_study_reports(jt), as_the_study_reports(jf)
     for name, r in (("jt", jt), ("jf", jf)):
         out[f"damper_{name}_optimum_c"] = r["c"] if r else nan
         out[f"damper_{name}_optimum_J"] = r["J"] if r else nan

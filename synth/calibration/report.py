@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from synth.calibration import parameter_set as ps
-from synth.calibration.damper import STUDY
+from synth.calibration.damper import STUDY, as_the_study_reports
 from synth.calibration.calibrate import FREE_PARAMETERS, _Problem, scaled_targets_of
 from synth.calibration.linear_models import PlantEvaluator
 from synth.calibration.measure import (FEASIBILITY_ROLLS, FEASIBILITY_SPEEDS, NOMINAL_DAMPER, SWEEP_SPEEDS,
@@ -223,7 +223,8 @@ def _damper_md(report: dict[str, Any]) -> str:
     d = report.get("damper")
     if not d:
         return "not computed (the shipped artefact was not built from this parameter file)"
-    b, jt, jf = d["band"], d.get("jt"), d.get("jf")
+    b = d["band"]
+    jt, jf = as_the_study_reports(d.get("jt")), as_the_study_reports(d.get("jf"))
     S = STUDY
 
     def edge(e):
@@ -242,8 +243,10 @@ def _damper_md(report: dict[str, Any]) -> str:
     if jf:
         rows.append(f"| J_f optimum | c = {S['jf']['c']}, J_f = {S['jf']['J']} at ({_fmt(S['jf']['roll_deg'])} deg, "
                     f"{_fmt(S['jf']['speed'])} m/s), {S['jf']['omega']:.2f} rad/s "
-                    f"| c = {jf['c']:.4f}, J_f = {jf['J']:.2f} at ({_fmt(jf['roll_deg'])} deg, "
-                    f"{_fmt(jf['speed'])} m/s), {jf['omega']:.2f} rad/s |")
+                    f"| c = {jf['c']:.4f}, J_f = {jf['J']:.2f}, {jf['mode']} at ({_fmt(jf['roll_deg'])} deg, "
+                    f"{_fmt(jf['speed'])} m/s), {jf['omega']:.2f} rad/s"
+                    + "".join(f"; tie: {t['mode']} at ({_fmt(t['roll_deg'])} deg, {_fmt(t['speed'])} m/s), "
+                              f"{t['omega']:.2f} rad/s" for t in jf.get("ties", [])) + " |")
     rows += ["", f"Rule (b) at the band's ends: smallest margin to max(0, ρ_nom) + 0.05 = "
                  f"{_fmt(b.get('rule_b_margin'))} 1/s (positive: rule (b) does not bind)."]
     return "\n".join(rows)

@@ -193,8 +193,8 @@ PREFIT_PARAMETERS = (
 
 #: Parameter file of the v3 candidate (the starting point of every v3b probe).
 V3_FILE = "gsxr1000_v3_candidate_params.json"
-#: Parameter file of v3b.
-V3B_FILE = "gsxr1000_v3b_params.json"
+#: Parameter file of v3b: the shipped plant v3 (:func:`write_v3b` writes it).
+V3B_FILE = ps.PARAMETER_FILE
 #: v3b = the v3 candidate with these two values changed (provenance path -> value): the
 #: main frame's product of inertia back to its starting estimate (v2's and the A-and-C
 #: trial's 2.0 kg·m²), which moves the 45 deg wobble's J_f peak from 17 to 15 m/s but
@@ -348,15 +348,15 @@ def v3b_layout(measured: dict[str, Any] | None = None) -> dict[str, Any]:
         info["calibration_reason"] = V3B_REASONS[path]
         info["v3_candidate_value"] = ps.get_path(v3, path)
     lay["provenance_summary"] = (
-        "NOT the shipped plant: plant v3b of issue 18 (docs/calibration.md, 'v3b'): the v3 "
-        "candidate with the main frame's Ixz 2.0 kg m^2 and the rear relaxation scale 1.37, "
-        "for the lead to decide on. Meets every 'done when' item of issue 18 on the full grid "
-        "(J_f's worst trim (45 deg, 15 m/s), a tie with weave (0 deg, 75 m/s)). Suzuki "
-        "GSX-R1000 (2001-2004) with a 72 kg rider in the layout of the Sharp & Limebeer "
-        "(2001) model (synth/data/sl2001.json). Known values from synth/data/gsxr1000.json; "
-        "the rest estimated (one-line reason each) and the calibrated ones fitted by "
-        "synth.calibration to the published characteristics of the study (spec). See "
-        "'provenance'.")
+        "Plant v3, the shipped plant (issue 18; docs/calibration.md, 'v3b'): the v3 candidate "
+        "(gsxr1000_v3_candidate_params.json) with the main frame's Ixz 2.0 kg m^2 and the rear "
+        "relaxation scale 1.37. Meets every 'done when' item of issue 18 on the full grid "
+        "(J_f's worst trim (45 deg, 15 m/s), a tie with weave (0 deg, 75 m/s)). Previous "
+        "plant: gsxr1000_v2_params.json. Suzuki GSX-R1000 (2001-2004) with a 72 kg rider in "
+        "the layout of the Sharp & Limebeer (2001) model (synth/data/sl2001.json). Known values "
+        "from synth/data/gsxr1000.json; the rest estimated (one-line reason each) and the "
+        "calibrated ones fitted by synth.calibration to the published characteristics of the "
+        "study (docs/problem.md). See 'provenance'.")
     rec = {"note": "the v3 candidate with synth.calibration.v3_fit.V3B_CHANGES (one-at-a-time "
                    "probes and a short hand scan, docs/calibration.md 'v3b'); total mass kept",
            "changes": dict(V3B_CHANGES)}
@@ -381,8 +381,9 @@ def write_v3b(path: str | Path | None = None) -> dict[str, Any]:
         return f"({r1:g}, {s1:g}) {100 * (j1 / j2 - 1):.1f} % above ({r2:g}, {s2:g})"
 
     measured["caveats"] = (
-        "J_f's optimum is a tie of the high-roll wobble branch and the weave branch (jf_ties): the "
-        "trim damper.jf_optimum names is decided by its minimiser's last digits. On the wobble "
+        "J_f's optimum is a tie of the high-roll wobble branch and the weave branch (jf_ties): "
+        "damper.jf_optimum lists both and the wobble is reported, as the study reports its "
+        "optima (damper.as_the_study_reports). On the wobble "
         f"branch, on the 100 design frequencies (the definition): {lead('design')}; on a "
         f"2000-point frequency grid: {lead('dense')} (jf_dense_check)")
 

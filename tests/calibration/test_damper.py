@@ -63,11 +63,11 @@ def test_band_ends_are_where_the_margin_is_crossed(shipped):
 # the tolerances are the ones this plant reaches (see the calibration report), tight enough
 # that a plant regression fails them.
 STUDY = {"low": 6.1328, "high": 9.1992, "jt_c": 7.2526, "jt_J": 112.99, "jf_c": 8.0695, "jf_J": 109.84}
-# reached by plant v3 (docs/calibration.md): band +0.1 %, -0.6 %; J_t c +0.5 %, J -6.1 %;
-# J_f c -4.8 %, J +0.4 % ("done when": 5, 5, 10, 25, 10, 25 %)
-REACHED = {"low": 0.01, "high": 0.01, "jt_c": 0.01, "jt_J": 0.07, "jf_c": 0.055, "jf_J": 0.01}
-#: J_f's worst-trim speed reached by plant v3 (m/s; study 9, "done when" ≤ 15: one step above).
-JF_WORST_SPEED_REACHED = 17.0
+# reached by plant v3 (docs/calibration.md, "v3b"): band +0.6 %, -0.7 %; J_t c +0.3 %,
+# J +2.6 %; J_f c -4.9 %, J -0.7 % ("done when": 5, 5, 10, 25, 10, 25 %)
+REACHED = {"low": 0.01, "high": 0.01, "jt_c": 0.01, "jt_J": 0.04, "jf_c": 0.055, "jf_J": 0.01}
+#: J_f's worst-trim speed reached by plant v3 (m/s; study 9, "done when" ≤ 15).
+JF_WORST_SPEED_REACHED = 15.0
 
 
 def test_known_answer_damper_band(shipped):
@@ -88,7 +88,7 @@ def test_known_answer_damper_band(shipped):
 
 def test_known_answer_damper_optima(shipped):
     _, _, ch = shipped
-    jt, jf = ch["jt"], ch["jf"]
+    jt, jf = D.as_the_study_reports(ch["jt"]), D.as_the_study_reports(ch["jf"])
     assert jt["c"] == pytest.approx(STUDY["jt_c"], rel=REACHED["jt_c"])
     assert jt["J"] == pytest.approx(STUDY["jt_J"], rel=REACHED["jt_J"])
     assert jf["c"] == pytest.approx(STUDY["jf_c"], rel=REACHED["jf_c"])
@@ -99,7 +99,33 @@ def test_known_answer_damper_optima(shipped):
     assert jt["mode"] == "wobble" and jt["roll_deg"] >= 39.0 and jt["speed"] <= 15.0
     assert jt["omega"] == pytest.approx(54.56, rel=0.10)
     assert jf["roll_deg"] >= 39.0 and jf["speed"] <= JF_WORST_SPEED_REACHED
-    assert jf["omega"] > D.WOBBLE_MIN
+    assert jf["mode"] == "wobble" and jf["omega"] == pytest.approx(52.97, rel=0.10)
+    # J_f's optimum is where the high-roll wobble branch meets high-speed weave: both listed
+    assert any(t["mode"] == "weave" and t["speed"] >= 71.0 for t in jf["ties"])
+
+
+def test_a_tie_is_reported_as_the_wobble_and_keeps_the_other_trim():
+    weave = {"roll_deg": 0.0, "speed": 75.0, "omega": 27.8, "mode": "weave", "J": 109.05}
+    wobble = {"roll_deg": 45.0, "speed": 15.0, "omega": 54.8, "mode": "wobble", "J": 109.04}
+    optimum = {"c": 7.67, **weave, "ties": [wobble]}
+    reported = D.as_the_study_reports(optimum)
+    assert (reported["roll_deg"], reported["speed"], reported["mode"]) == (45.0, 15.0, "wobble")
+    assert reported["J"] == 109.05 and reported["c"] == 7.67         # the optimum's value
+    assert reported["ties"] == [weave]
+    alone = {**optimum, "ties": []}
+    assert D.as_the_study_reports(alone) == alone                    # no wobble tie: unchanged
+    assert D.as_the_study_reports(None) is None
+
+
+def test_jf_ties_are_the_trims_within_the_tolerance(shipped):
+    _, fr, ch = shipped
+    jf = ch["jf"]
+    d = 1.0 + 1j * fr.omega[None, :] * jf["c"] * fr.G
+    per = np.maximum(np.abs(fr.P11 / d), D.GAMMA / np.abs(d)).max(axis=1)
+    expected = {(float(r), float(v)) for r, v, j in zip(fr.roll_deg, fr.speed, per)
+                if j >= jf["J"] * (1 - D.TIE_RTOL)}
+    got = {(t["roll_deg"], t["speed"]) for t in jf["ties"]} | {(jf["roll_deg"], jf["speed"])}
+    assert got == expected and len(got) >= 2
 
 
 @pytest.mark.parametrize("name, version", [("gsxr1000_v2", "v2"), ("gsxr1000_v1", "v1")])

@@ -1,7 +1,8 @@
 """Issue 18's plant v3, the shipped plant (``gsxr1000_params.json``, artefact
-``plant_gsxr1000.npz``; docs/calibration.md, "The v3 candidate"): the artefact against its
-parameter file, the fitted values inside their bounds with the total mass kept, A and C,
-and the weave edge at the envelope's end.  The damper band, edges and optima (known
+``plant_gsxr1000.npz``; docs/calibration.md, "The v3 candidate" and "v3b"): the artefact
+against its parameter file, the parameter file against its derivation from the v3
+candidate, the fitted values inside their bounds with the total mass kept, A and C, and the
+weave edge at the envelope's end.  The damper band, edges and optima (known
 answers) are in ``test_damper.py``.
 """
 
@@ -19,8 +20,8 @@ from synth.calibration.measure import nyquist_values
 
 NAME = "gsxr1000"
 STUDY = {"A": 47.6, "C": 28.4, "high": 9.1992}
-# reached by plant v3 (docs/calibration.md): A +0.2 %, C -0.3 % ("done when": 3 %)
-REACHED = {"A": 0.01, "C": 0.01}
+# reached by plant v3 (docs/calibration.md, "v3b"): A +0.9 %, C -1.8 % ("done when": 3 %)
+REACHED = {"A": 0.015, "C": 0.025}
 
 
 def test_shipped_artefact_is_built_from_its_parameter_file():
@@ -75,3 +76,28 @@ def test_named_artefact_builder_refuses_unknown_and_default_plants():
         art.build_named_artefact("gsxr1000_v9", "v9")
     with pytest.raises(ParameterError, match="default plant"):
         art.build_named_artefact("gsxr1000", "v3")
+
+
+def test_shipped_file_is_the_v3_candidate_with_the_two_changes():
+    from synth.calibration import v3_fit as V
+
+    shipped, derived = ps.load_layout(), V.v3b_layout()
+    candidate = ps.load_layout(ps.data_file(V.V3_FILE))
+    changed = []
+    for path in shipped["provenance"]:
+        assert ps.get_path(shipped, path) == pytest.approx(ps.get_path(derived, path), rel=1e-12), path
+        if ps.get_path(candidate, path) != pytest.approx(ps.get_path(shipped, path), rel=1e-12):
+            changed.append(path)
+    # the two changes, and the values derived from them (none: Ixz and σ feed no derived value)
+    assert sorted(changed) == sorted(V.V3B_CHANGES)
+    for path in V.V3B_CHANGES:
+        assert shipped["provenance"][path]["status"] == "calibrated"
+        assert "v3_candidate_value" in shipped["provenance"][path]
+
+
+def test_a_v3_probe_outside_its_bounds_is_refused():
+    from synth.calibration import v3_fit as V
+    from synth.errors import ParameterError
+
+    with pytest.raises(ParameterError, match="main_frame.Ixz = 9.0 is outside its provenance bounds"):
+        V.v3_layout({"inertias_kgm2.main_frame.Ixz": 9.0})
