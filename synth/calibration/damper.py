@@ -69,7 +69,8 @@ def study_vs_ours(ch: dict[str, Any]) -> list[list[Any]]:
     def trim(d):
         return None if not d else f"{d.get('mode', '')} ({d['roll_deg']:g} deg, {d['speed']:g} m/s)".strip()
 
-    b, jt, jf = ch["band"], ch.get("jt") or {}, ch.get("jf") or {}
+    b = ch["band"]
+    jt, jf = as_the_study_reports(ch.get("jt")) or {}, as_the_study_reports(ch.get("jf")) or {}
     rows = [["stable band, low end (N·m·s/rad)", STUDY["band_low"], b["low"],
              err(b["low"], STUDY["band_low"])],
             ["stable band, high end (N·m·s/rad)", STUDY["band_high"], b["high"],
@@ -86,6 +87,9 @@ def study_vs_ours(ch: dict[str, Any]) -> list[list[Any]]:
                  [f"{name} at its optimum", st["J"], r.get("J"),
                   err(r.get("J"), st["J"]) if r else None],
                  [f"{name} optimum: worst trim", trim(st), trim(r) if r else None, None]]
+        ties = "; ".join(trim(t) for t in r.get("ties", []))
+        if ties:
+            rows.append([f"{name} optimum: tied trims (within {TIE_RTOL:g})", None, ties, None])
     return rows
 
 

@@ -30,7 +30,8 @@ def run(ctx: PaperContext) -> str:
         ["quantity", "study", "ours", "error (%)"], rows_sv,
         note="Ours: synth.calibration.damper on this run's plant (the band under the "
              "stability rule on all trims; the optima by a 1-D scan and bounded minimisation "
-             "inside the band). The ties at the J_t optimum are listed in results.json."),
+             "inside the band). At a tie the wobble trim is the worst reported, as the study "
+             "reports its optima; the tied trims are listed."),
         "comparison"))
     rows = ctx.results.get("optimised", {}).get("rows", [])
     failed = [f"{r['network']} on {r['criterion'].replace('J', 'J_')}" for r in rows if not r["stable"]]
