@@ -218,9 +218,16 @@ def jt_optimum(loop: DamperLoop, lo: float, hi: float) -> dict[str, Any]:
             "omega": lam.imag, "mode": mode_name(lam.imag), "ties": ties}
 
 
-def jf_value(fr, c: float, gamma: float = GAMMA) -> tuple[float, int, int]:
+def jf_per_frequency(fr, c: float, gamma: float = GAMMA) -> np.ndarray:
+    """J_f's integrand of the damper ``c`` (N·m·s/rad): max(|P11/(1 + jωcG)|, γ/|1 + jωcG|)
+    per trim and design frequency (n_models, n_frequencies)."""
     d = 1.0 + 1j * fr.omega[None, :] * c * fr.G
-    F = np.maximum(np.abs(fr.P11 / d), gamma / np.abs(d))
+    return np.maximum(np.abs(fr.P11 / d), gamma / np.abs(d))
+
+
+def jf_value(fr, c: float, gamma: float = GAMMA) -> tuple[float, int, int]:
+    """(J_f, trim index, frequency index) of the damper ``c`` (N·m·s/rad)."""
+    F = jf_per_frequency(fr, c, gamma)
     i, j = np.unravel_index(int(np.argmax(F)), F.shape)
     return float(F[i, j]), int(i), int(j)
 
@@ -232,8 +239,7 @@ def jf_optimum(fr, lo: float, hi: float) -> dict[str, Any]:
     weave), so which of the two is the argmax is decided by the minimiser's last digits."""
     c = _argmin_1d(lambda x: jf_value(fr, x)[0], lo, hi)
     J, m, j = jf_value(fr, c)
-    d = 1.0 + 1j * fr.omega[None, :] * c * fr.G
-    F = np.maximum(np.abs(fr.P11 / d), GAMMA / np.abs(d))
+    F = jf_per_frequency(fr, c)
     per = F.max(axis=1)
     ties = []
     for i in np.flatnonzero(per >= J * (1 - TIE_RTOL)):

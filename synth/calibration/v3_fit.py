@@ -116,8 +116,7 @@ def jf_terms(layout: dict[str, Any], low: float, high: float) -> np.ndarray:
     fr = FrequencyResponseSet.from_grid(grid, design_frequencies())
     opt = jf_optimum(fr, low, high)
     c = opt["c"]
-    d = 1.0 + 1j * fr.omega[None, :] * c * fr.G
-    per = np.maximum(np.abs(fr.P11 / d), 16.0 / np.abs(d)).max(axis=1)
+    per = D.jf_per_frequency(fr, c).max(axis=1)
     slow = np.asarray(fr.speed) <= 15.0
     high = np.asarray(fr.roll_deg) >= 39.0
     excess = max(0.0, per[~slow].max() - per[slow & high].max()) / (0.01 * opt["J"])
@@ -245,8 +244,7 @@ def jf_per_trim(fr, c: float) -> tuple[np.ndarray, np.ndarray]:
     """J_f of the damper ``c`` (N·m·s/rad) per trim of ``fr`` and the index of the design
     frequency where each trim's maximum lies (the measure of
     :func:`synth.calibration.damper.jf_value`, per trim)."""
-    d = 1.0 + 1j * fr.omega[None, :] * c * fr.G
-    val = np.maximum(np.abs(fr.P11 / d), D.GAMMA / np.abs(d))
+    val = D.jf_per_frequency(fr, c)
     return val.max(axis=1), val.argmax(axis=1)
 
 

@@ -101,3 +101,14 @@ def test_a_v3_probe_outside_its_bounds_is_refused():
 
     with pytest.raises(ParameterError, match="main_frame.Ixz = 9.0 is outside its provenance bounds"):
         V.v3_layout({"inertias_kgm2.main_frame.Ixz": 9.0})
+
+
+def test_v3_probe_ties_agree_with_the_damper_optimum():
+    from synth.calibration import v3_fit as V
+
+    grid, fr, _ = art.load_artefact(NAME)
+    jf = D.characteristics(grid, fr)["jf"]
+    probe = {(r, v) for r, v, _, _ in V.jf_ties(fr, jf["c"], rtol=D.TIE_RTOL)}
+    assert probe == {(jf["roll_deg"], jf["speed"])} | {(t["roll_deg"], t["speed"]) for t in jf["ties"]}
+    per, arg = V.jf_per_trim(fr, jf["c"])
+    assert per.max() == pytest.approx(jf["J"], rel=1e-12)
