@@ -23,19 +23,28 @@ TABLE_OF = {"Jt": "Table 3 (J_t optimisation)", "Jf": "Table 4 (J_f optimisation
 def study_tables(plant: "DesignProblem | ModelGrid", fr: FrequencyResponseSet | None = None,
                  criteria: Sequence[str] = ("Jt", "Jf"),
                  networks: Sequence[str] = STUDY_NETWORKS, n_random: int = 4, seed: int = 0,
-                 max_iter: int = 100) -> list[dict]:
+                 max_iter: int = 100, rescue_random: int = 0) -> list[dict]:
     """Optimise each network on each criterion; one row per (criterion, network).
 
     SC-5 starts (among others) from this run's SC-2 … SC-4 optima, so its row is never
-    worse than theirs.  ``plant``: a DesignProblem, or a ModelGrid with its ``fr``."""
+    worse than theirs.  ``plant``: a DesignProblem, or a ModelGrid with its ``fr``.
+    ``rescue_random``: if none of the ``n_random`` (+ hand) starts of a network ends
+    admissible, the network is optimised again with this many random starts (same seed;
+    the row says ``rescued``), so that a quick run's single start does not leave a table
+    cell "unstable" that a few more starts fill."""
     design = as_problem(plant, fr)
     rows = []
     for criterion in criteria:
         done = {}                      # SC-5 starts from the optimised SC-2 … SC-4 rows
         for name in networks:
-            res = optimize_network(name, design, criterion=criterion, n_random=n_random, seed=seed,
-                                   max_iter=max_iter, raise_if_infeasible=False,
-                                   boundary_results=done if name == "SC-5" else None)
+            def run(starts: int):
+                return optimize_network(name, design, criterion=criterion, n_random=starts,
+                                        seed=seed, max_iter=max_iter, raise_if_infeasible=False,
+                                        boundary_results=done if name == "SC-5" else None)
+            res = run(n_random)
+            rescued = not res.stable and rescue_random > n_random
+            if rescued:
+                res = run(rescue_random)
             done[name] = res
             rows.append({"table": TABLE_OF.get(criterion, criterion), "network": name,
                          "criterion": criterion, "params": res.params, "J": res.J,
@@ -44,7 +53,7 @@ def study_tables(plant: "DesignProblem | ModelGrid", fr: FrequencyResponseSet | 
                          "worst_ties": res.to_dict().get("worst_ties", []),
                          "starts": len(res.starts),
                          "stable_starts": sum(s.stable for s in res.starts),
-                         "elapsed_s": res.elapsed_s})
+                         "rescued": rescued, "elapsed_s": res.elapsed_s})
     return rows
 
 

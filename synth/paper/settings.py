@@ -43,6 +43,9 @@ class PaperSettings:
         PNG resolution of the figures (dots per inch).
     seed : int, optional
         The seed of every random start.
+    sqp_rescue_starts : int, optional
+        Random starts of a second SQP run for a network none of whose starts ended
+        admissible (0: none; see :func:`synth.design.tables.study_tables`).
     """
 
     mode: str
@@ -56,6 +59,7 @@ class PaperSettings:
     search_jobs: int = 2
     dpi: int = 90
     seed: int = 0
+    sqp_rescue_starts: int = 0
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -90,7 +94,7 @@ def settings_for(mode: str, jobs: int = 2) -> PaperSettings:
     if mode == "quick":
         return PaperSettings("quick", sqp_random_starts=0, sqp_max_iter=50, convex_restarts=1,
                              orders=(1, 2, 3), search_max_elements=3, search_starts=1,
-                             range_rtol=1e-3, search_jobs=jobs)
+                             range_rtol=1e-3, search_jobs=jobs, sqp_rescue_starts=4)
     if mode == "tiny":
         return PaperSettings("tiny", sqp_random_starts=0, sqp_max_iter=25, convex_restarts=0,
                              orders=(1, 2), search_max_elements=2, search_starts=0,

@@ -70,7 +70,8 @@ def _rows_table(rows: list[dict], criterion: str) -> Table:
             shown = {k: v for k, v in shown.items() if k not in SC5_COEFFICIENTS}
         out.append([r["network"], ", ".join(f"{k} = {fmt(v)}" for k, v in shown.items()),
                     r["J"] if r["stable"] else None, r["roll_deg"], r["speed"], r["omega"],
-                    r["stable"], f"{r['stable_starts']}/{r['starts']}"])
+                    r["stable"], f"{r['stable_starts']}/{r['starts']}"
+                    + (" (rescue run)" if r.get("rescued") else "")])
     return Table(f"table{3 if criterion == 'Jt' else 4}_{criterion.lower()}", title,
                  ["network", "parameters (SI)", criterion.replace("J", "J_"), "roll (deg)",
                   "speed (m/s)", "frequency (rad/s)", "stable", "stable starts"], out,
@@ -79,13 +80,16 @@ def _rows_table(rows: list[dict], criterion: str) -> Table:
                       "are k (N·m·s/rad), ω1, ω2 (rad/s), ζ1, ζ2 where they exist; an "
                       "optimum on the boundary of the PR set (a pole or zero at 0 or ∞) is "
                       "given by the coefficients of Y = (a2 s² + a1 s + a0)/(d2 s² + d1 s + d0), "
-                      "scaled to d2 = 1 when d2 > 0.")
+                      "scaled to d2 = 1 when d2 > 0. Stable starts: admissible starts / "
+                      "starts; \"rescue run\": no start of the mode's first run ended "
+                      "admissible, and the network was optimised again with the rescue "
+                      "starts of the settings.")
 
 
 def run(ctx: PaperContext) -> str:
     s = ctx.settings
     rows = study_tables(ctx.problem, ctx.fr, n_random=s.sqp_random_starts, seed=s.seed,
-                        max_iter=s.sqp_max_iter)
+                        max_iter=s.sqp_max_iter, rescue_random=s.sqp_rescue_starts)
     numbers: dict = {"rows": rows, "networks": {}}
     for r in rows:
         key = f"{r['network']} {r['criterion']}"
