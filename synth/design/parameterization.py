@@ -29,7 +29,7 @@ from typing import Mapping
 import numpy as np
 
 from synth.errors import ParameterError
-from synth.networks import HAND_DESIGNS, NAMED_NETWORKS, Biquadratic, Network, resolve_network
+from synth.networks import HAND_DESIGNS, NAMED_NETWORKS, Biquadratic, Network, parse, resolve_network
 from synth.networks.named import _normalize_name, sc2_from_natural
 
 #: The study's nominal steering damper (N·m·s/rad).
@@ -324,7 +324,7 @@ def hand_start(target: Parameterization) -> tuple[str, dict[str, float]]:
     if isinstance(target, BiquadraticParameterization):
         return "hand (SC-4 notch as SC-5)", dict(zip(SC5_NAMES, (10.0, 25.0, 25.0, 0.1, 0.4)))
     assert isinstance(target, NetworkParameterization)
-    label = target.label
+    label = _study_label(target)
     if label == "SC-1":
         return "hand (nominal damper)", {"c": NOMINAL_DAMPER}
     if label in HAND_DESIGNS:
@@ -332,6 +332,23 @@ def hand_start(target: Parameterization) -> tuple[str, dict[str, float]]:
     if label == "SC-2":
         return "hand (ours)", sc2_from_natural(omega_n=33.8, zeta=0.5, k=236.0)
     return "generic", target.params(target.generic_start())
+
+
+def _study_label(target: "NetworkParameterization") -> str:
+    """The study's name (SC-1 … SC-4) of a target whose network is one of them, whatever
+    its label: the search names its networks by their strings, and ``s(k,c,b)`` started
+    from the generic values instead of SC-2's start (quick paper, plant v3: J_f 106.8
+    against SQP's 39.67 from SC-2's hand start)."""
+    if target.label in NAMED_NETWORKS:
+        return target.label
+    def canonical(net) -> str:
+        return str(net.canonical()) if hasattr(net, "canonical") else str(net)
+
+    mine = canonical(target.network)
+    for name, text in NAMED_NETWORKS.items():
+        if canonical(parse(text)) == mine:
+            return name
+    return target.label
 
 
 def admittance_of(network: str, params: Mapping[str, float]) -> tuple:
