@@ -68,6 +68,8 @@ TARGETS = (
     ("9", "speed-up with 2 workers ≥ 1.8×", "bench_search", ("speed-up",), "≥ 1.8×"),
     ("9", "throughput in topologies per minute recorded", "bench_search", ("throughput",),
      "topologies per minute"),
+    ("18", "the shipped plant's 560-trim build ≤ 60 s cold on 2 cores", "bench_plant",
+     ("shipped plant", "cold"), "≤ 60 s"),
     ("19", "robust SQP of SC-2 on J_f over 9 variants ≤ 60 s on 2 cores", "bench_family",
      ("robust SQP", "SC-2"), "≤ 60 s"),
     ("19", "convex SC-5 over 9 variants ≤ 90 s", "bench_family", ("convex SC-5", "9 variants"),

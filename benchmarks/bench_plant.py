@@ -69,11 +69,11 @@ def _continuation_step(plant: Plant, roll_from: float, roll_to: float, speed: fl
     return step
 
 
-def _cold_grid_seconds() -> float:
+def _cold_grid_seconds(params: str = "sl2001") -> float:
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, SYNTH_CACHE_DIR=cache)
         t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "synth", "plant", "build", "--params", "sl2001",
+        subprocess.run([sys.executable, "-m", "synth", "plant", "build", "--params", params,
                         "--grid", "paper", "--workers", "2", "--json"], check=True, env=env,
                        capture_output=True)
         return time.perf_counter() - t0
@@ -103,4 +103,9 @@ def run(quick: bool) -> list[dict]:
     t_cold = _cold_grid_seconds()
     rows.append(row("paper grid (560 points) cold on 2 workers, incl. code generation",
                     t_cold, 0.0, 1, "≤ 60 s cold on 2 cores", t_cold <= 60))
+    # issue 18: the shipped calibrated machine's grid (its own trims: 45 deg at 7 m/s)
+    t_shipped = _cold_grid_seconds("gsxr1000")
+    rows.append(row("paper grid (560 points) of the shipped plant (gsxr1000, plant v3) cold on "
+                    "2 workers, incl. code generation", t_shipped, 0.0, 1,
+                    "≤ 60 s cold on 2 cores", t_shipped <= 60))
     return rows

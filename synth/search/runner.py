@@ -20,6 +20,7 @@ import math
 import sys
 import time
 from dataclasses import asdict, dataclass, field, replace
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, Iterable, Mapping, Protocol, Sequence
 
@@ -54,6 +55,31 @@ PARENT_STARTS_VERSION = "parents-2"
 #: "chain-3"; "chain-1": the direct chain only;
 #: before, one cold run per degree).
 ORDER_CURVE_VERSION = "chain-3"
+#: Packages whose code decides a stored result besides the plant (keyed by its own
+#: version) and the settings: a change to any of their sources is a new result scope.
+RESULT_CODE_PACKAGES = ("synth.design", "synth.search", "synth.networks")
+
+
+def result_code_key(packages: Sequence[str] = RESULT_CODE_PACKAGES) -> str:
+    """SHA-256 (16 hex) of the sources of ``packages`` (every ``.py`` file, sorted by
+    path).  Before it, a changed start rule reused results stored by the old code (the
+    paper's search kept ``s(k,c,b)`` at J_f 106.8 after its start was fixed)."""
+    import hashlib
+    import importlib
+
+    digest = hashlib.sha256()
+    for name in packages:
+        folder = Path(importlib.import_module(name).__file__).parent
+        for path in sorted(folder.rglob("*.py")):
+            digest.update(path.relative_to(folder.parent).as_posix().encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+@lru_cache(maxsize=1)
+def _this_code_key() -> str:
+    """:func:`result_code_key` of the running code (hashed once per process)."""
+    return result_code_key()
 
 
 class SearchError(SynthError, ValueError):
@@ -169,7 +195,7 @@ class SearchSpec:
 
     def result_settings(self, fr: FrequencyResponseSet) -> dict[str, Any]:
         """Everything besides plant and criterion that changes a topology's result."""
-        return {"synth_version": __version__, "method": self.method,
+        return {"synth_version": __version__, "code": _this_code_key(), "method": self.method,
                 "optimizer": self.optimizer_path,
                 "n_starts": self.n_starts, "max_iter": self.max_iter, "seed": self.seed,
                 "frequencies": frequency_key(fr), "n_frequencies": int(len(fr.omega)),

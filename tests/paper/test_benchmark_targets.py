@@ -14,7 +14,7 @@ def _row(module: str, name: str, target: str, met: bool) -> dict:
 def test_every_target_names_an_existing_module():
     modules = discover()
     assert {m for _, _, m, _, _ in TARGETS} <= set(modules)
-    assert {issue for issue, *_ in TARGETS} == {"6", "7", "8", "9", "19"}
+    assert {issue for issue, *_ in TARGETS} == {"6", "7", "8", "9", "18", "19"}
 
 
 def test_targets_are_met_not_met_or_missing():
