@@ -152,18 +152,18 @@ def screened_starts(target: Parameterization, problem: DesignProblem,
 
 
 def _solve_start(fam: _Family, label: str, z0: np.ndarray, best_J: float | None,
-                 constrained: bool = False) -> dict[str, Any]:
+                 constrained: bool = False, fresh_trims: bool = False) -> dict[str, Any]:
     """One start (see the module docstring).
 
     Pass 1 (``constrained`` False): J_f alone by constraint generation over the family's
     trims, each round's point judged by the rule on every trim; an unstable optimum is
     "deferred".  The stability stage: :func:`synth.design.multistart.run_start` with the
-    family's trims.  A relaxed optimum no better than ``best_J`` ends the start: more
-    constraints can only raise it."""
+    family's trims (``fresh_trims``: its own, as SQP runs a start).  A relaxed optimum no
+    better than ``best_J`` ends the start: more constraints can only raise it."""
     epi = fam.epigraph
     if constrained:
         epi.incumbent = best_J
-        out = run_start(epi, label, z0, fam.max_iter, trims=fam.trims)
+        out = run_start(epi, label, z0, fam.max_iter, trims=None if fresh_trims else fam.trims)
         z = fam.target.z_from(out.params)
         if not out.stable or out.J is None:
             return {"status": "unstable on the active trims", "rounds": out.rounds, "z": z}
@@ -305,10 +305,12 @@ def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyRe
             best = (check.J, z0)
             break
 
-    def run(label: str, z0: np.ndarray, score: float, constrained: bool) -> dict[str, Any]:
+    def run(label: str, z0: np.ndarray, score: float, constrained: bool,
+            fresh_trims: bool = False) -> dict[str, Any]:
         nonlocal best
         t0 = time.perf_counter()
-        out = _solve_start(fam, label, z0, None if best is None else best[0], constrained)
+        out = _solve_start(fam, label, z0, None if best is None else best[0], constrained,
+                           fresh_trims)
         # only these statuses carry a whole-grid verdict made at out["z"] itself
         ok = out["status"] in ("converged", "round limit (stable)")
         if ok and (best is None or out["J"] < best[0]):
@@ -349,11 +351,19 @@ def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyRe
         if best is None and failures >= max_failures:
             break                         # nothing stabilises: a lossless network, typically
         failed = run(label, z, score, True)["status"].startswith("unstable")
-        if failed and best is None and not doomed:
+        if failed and (best is None or label.startswith("hand")) and not doomed:
             # J_f alone can drift to the bounds (W/|1 + L| → 0 as |Y| → ∞), out of the
-            # stability stage's reach: then from the start itself (while nothing is stable)
+            # stability stage's reach: then from the start itself while nothing is
+            # stable, and always for the hand start, with the family's trims and with its
+            # own as SQP runs it.  On plant v3 s(k,c,b)'s hand start ended unstable both
+            # from its relaxed optimum and from itself with the 108 shared trims (a random
+            # start's 118.5 stood against SQP's 39.67 from the same start); SC-4's did best
+            # with the shared ones (48.55 against SQP's 54.59).
             failed = run(label + " from its start", z0, score, True)["status"].startswith(
                 "unstable")
+            if label.startswith("hand"):
+                failed = run(label + " from its start, own trims", z0, score, True,
+                             fresh_trims=True)["status"].startswith("unstable") and failed
         failures += failed
     return _result(fam, exact, best, records, time.perf_counter() - t_begin)
 
