@@ -351,20 +351,24 @@ def optimize_active_set(subject: Network | str, grid: ModelGrid, fr: FrequencyRe
         if best is None and failures >= max_failures:
             break                         # nothing stabilises: a lossless network, typically
         failed = run(label, z, score, True)["status"].startswith("unstable")
-        if failed and (best is None or label.startswith("hand")) and not doomed:
+        if failed and best is None and not doomed:
             # J_f alone can drift to the bounds (W/|1 + L| → 0 as |Y| → ∞), out of the
-            # stability stage's reach: then from the start itself while nothing is
-            # stable, and always for the hand start, with the family's trims and with its
-            # own as SQP runs it.  On plant v3 s(k,c,b)'s hand start ended unstable both
-            # from its relaxed optimum and from itself with the 108 shared trims (a random
-            # start's 118.5 stood against SQP's 39.67 from the same start); SC-4's did best
-            # with the shared ones (48.55 against SQP's 54.59).
+            # stability stage's reach: then from the start itself (while nothing is stable)
             failed = run(label + " from its start", z0, score, True)["status"].startswith(
                 "unstable")
-            if label.startswith("hand"):
-                failed = run(label + " from its start, own trims", z0, score, True,
-                             fresh_trims=True)["status"].startswith("unstable") and failed
         failures += failed
+    # the study's hand start (SC-1 … SC-4's structures) as SQP runs it, from itself, on
+    # the family's trims and on its own, whatever the passes made of it: a study
+    # structure's result is then never worse than SQP's from the same start.  On plant v3
+    # s(k,c,b)'s hand start was pruned in pass 1 (its relaxed J above the parents'
+    # 106.8) and SQP's 39.67 from it was never seen; SC-4's did best on the shared
+    # trims (48.55, SQP 54.59)
+    done = {r["label"] for r in records}
+    for label, z0, score in starts:
+        if label.startswith("hand"):
+            if f"{label} from its start (stability stage)" not in done:
+                run(label + " from its start", z0, score, True)
+            run(label + " from its start, own trims", z0, score, True, fresh_trims=True)
     return _result(fam, exact, best, records, time.perf_counter() - t_begin)
 
 

@@ -27,3 +27,26 @@ def test_search_reaches_sqp_from_the_hand_start(shipped, name, network):
     # the same SLSQP from the same start, judged by the same rule; 1e-7: the search's
     # compiled admittance against SQP's exact one
     assert found["J"] <= sqp.J * (1 + 1e-7)
+
+
+@pytest.mark.slow        # a ≤ 3-element search of the shipped plant, serial (≈ 30 s)
+def test_the_search_with_parent_starts_keeps_sqps_result_for_sc2(shipped, tmp_path):
+    # the paper's flow: parents first, then the hand start was pruned in pass 1
+    import json
+    import sqlite3
+    import warnings
+
+    from synth.search import SearchSpec, run_search
+
+    grid, fr, problem = shipped
+    spec = SearchSpec(max_elements=3, criterion="Jf", n_starts=1, max_iter=50, seed=0,
+                      references=False)
+    store = tmp_path / "search.sqlite"
+    with warnings.catch_warnings():       # the serial engine's BLAS-threads notice
+        warnings.simplefilter("ignore", RuntimeWarning)
+        run_search(spec, grid, store, engine="serial", progress=False, fr=fr)
+    with sqlite3.connect(store) as con:
+        (J, detail), = con.execute("SELECT J, detail FROM results WHERE network = 's(k,c,b)'")
+    sqp = optimize_network("SC-2", problem, fr, "Jf", n_random=0, max_iter=50)
+    assert J <= sqp.J * (1 + 1e-7)
+    assert any(s["label"].startswith("hand") and s["J"] for s in json.loads(detail)["starts"])
