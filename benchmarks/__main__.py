@@ -185,7 +185,11 @@ def to_markdown(results: dict) -> str:
     lines = ["# Benchmarks", "", f"Generated {results['generated']} by `python -m benchmarks"
              f"{' --quick' if results['quick'] else ''}` in {results['elapsed_s']:.0f} s. "
              f"Targets met: {met} of {len(rows)} rows"
-             + (f"; {len(results['errors'])} module(s) failed" if results["errors"] else "") + ".",
+             + (f"; {len(results['errors'])} module(s) failed" if results["errors"] else "") + "."
+             + (f" Re-run at {results['rerun']['generated']} "
+                f"(`--only {' --only '.join(m.removeprefix('bench_') for m in results['rerun']['modules'])}"
+                f" --splice`, {results['rerun']['elapsed_s']:.0f} s): {results['rerun']['why']}."
+                if results.get("rerun") else ""),
              "", "Times are medians over the repeats; spread is the interquartile range (the "
              "full range below 4 repeats); ratio = baseline / ours, the baseline being the "
              "straightforward implementation measured in the same run.", "",
@@ -249,6 +253,28 @@ def run_modules(names: list[str], quick: bool) -> tuple[list[dict], dict[str, st
     return rows, errors, problems
 
 
+def splice(previous: dict, new: dict, chosen: list[str], modules: list[str], why: str) -> dict:
+    """``previous`` with the rows and errors of the ``chosen`` modules replaced by
+    ``new``'s, coverage, targets and summary recomputed, and the re-run recorded."""
+    if not chosen:
+        raise SystemExit("--splice needs --only: which modules to re-run")
+    rows = [r for r in previous["rows"] if r.get("module") not in chosen] + new["rows"]
+    errors = {k: v for k, v in previous.get("errors", {}).items() if k not in chosen}
+    errors.update(new["errors"])
+    problems = {k: v for k, v in previous.get("schema_problems", {}).items()
+                if k.split(":")[0] not in chosen}
+    problems.update(new["schema_problems"])
+    everything = sorted({r.get("module") for r in rows} | set(errors) | set(chosen))
+    out = dict(previous, rows=rows, errors=errors, schema_problems=problems,
+               coverage=coverage(rows, errors, modules, everything),
+               targets=target_coverage(rows, errors, everything),
+               summary={"rows": len(rows), "met": sum(bool(r["met"]) for r in rows),
+                        "not_met": sum(not r["met"] for r in rows)})
+    out["rerun"] = {"modules": chosen, "generated": new["generated"],
+                    "elapsed_s": new["elapsed_s"], "load_after": new["load_after"], "why": why}
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m benchmarks", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -256,6 +282,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--only", action="append", default=[], help="run only bench_NAME")
     parser.add_argument("--output", default=str(HERE), help="folder for results.json/.md")
     parser.add_argument("--list", action="store_true", help="list the modules and exit")
+    parser.add_argument("--splice", metavar="WHY", default=None,
+                        help="re-run only the --only modules and replace their rows (and "
+                             "errors) in the results.json already in --output, recording "
+                             "the re-run and WHY under 'rerun' (the other rows are kept)")
     args = parser.parse_args(argv)
     modules = discover()
     if args.list:
@@ -276,6 +306,9 @@ def main(argv: list[str] | None = None) -> int:
                            "not_met": sum(not r["met"] for r in rows)}}
     out = Path(args.output)
     out.mkdir(parents=True, exist_ok=True)
+    if args.splice is not None:
+        results = splice(json.loads((out / "results.json").read_text()), results, chosen,
+                         modules, args.splice)
     (out / "results.json").write_text(json.dumps(results, indent=2, default=str) + "\n")
     (out / "results.md").write_text(to_markdown(results))
     print(f"wrote {out / 'results.json'} and {out / 'results.md'}")

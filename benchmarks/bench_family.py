@@ -31,7 +31,7 @@ fam = family_problem(None, workers=2)
 t0 = time.perf_counter()
 if what == "sqp":
     from synth.design.sqp import optimize_network
-    res = optimize_network("SC-2", fam.problem, None, "Jf", n_random=0)
+    res = optimize_network("SC-2", fam.problem, None, "Jf", n_random=4, raise_if_infeasible=False)
     params = dict(res.params); J = res.J
 else:
     from synth.design.convex import optimize_convex
@@ -39,7 +39,8 @@ else:
     d = res.to_dict(); J = d.get("J"); params = d.get("params") or {}
 seconds = time.perf_counter() - t0
 rep = fam.report(params, "SC-2", "Jf") if what == "sqp" else None
-print(json.dumps({"seconds": seconds, "J": J, "models": len(fam),
+stable = bool(res.stable) if what == "sqp" else None
+print(json.dumps({"seconds": seconds, "J": J, "models": len(fam), "stable": stable,
                   "inadmissible": None if rep is None else rep["inadmissible"],
                   "worst_variant": None if rep is None else rep["worst_variant"],
                   "peak_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
@@ -112,8 +113,11 @@ def _validation_rows(quick: bool) -> list[dict]:
 def run(quick: bool) -> list[dict]:
     rows = _build_rows()
     sqp = _child("sqp")
+    # the optimiser's default starts (hand + 4 random, as `synth optimize --plant-family`):
+    # on plant v3 the hand start alone ends inadmissible on the union
     rows.append(row("family: robust SQP of SC-2 on J_f over 9 variants (5040 models), hand "
-                    "start", sqp["seconds"], 0.0, 1, "≤ 60 s", sqp["seconds"] <= 60,
+                    "+ 4 random starts", sqp["seconds"], 0.0, 1, "≤ 60 s",
+                    sqp["seconds"] <= 60 and sqp["stable"],
                     J=sqp["J"], inadmissible=sqp["inadmissible"], worst_variant=sqp["worst_variant"]))
     rows.append(row("family: peak memory of the 5040-model problem with robust SQP, in MiB (not s)",
                     sqp["peak_mib"], 0.0, 1, "< 2 GiB", sqp["peak_mib"] < 2048))

@@ -90,3 +90,22 @@ def test_the_cache_baseline_is_python_control_and_the_difference_is_per_response
     assert relative_difference(b, a) < 1e-6
     b[1, 0, 0] *= 1.01
     assert abs(relative_difference(b, a) - 0.01) < 1e-12
+
+
+def test_splice_replaces_only_the_rerun_modules_rows():
+    from benchmarks.__main__ import splice
+
+    def row(module, name, met):
+        return {"module": module, "name": name, "met": met, "median_s": 1.0, "spread_s": 0.0,
+                "repeats": 1, "target": "t"}
+
+    previous = {"generated": "then", "quick": True, "elapsed_s": 10.0, "machine": {},
+                "load_after": None, "rows": [row("bench_plant", "a", True), row("bench_family", "b", False)],
+                "errors": {"bench_family": "Traceback ...\nCalledProcessError"}, "schema_problems": {}}
+    new = {"generated": "now", "elapsed_s": 2.0, "load_after": [1, 1, 1],
+           "rows": [row("bench_family", "b", True)], "errors": {}, "schema_problems": {}}
+    out = splice(previous, new, ["bench_family"], ["bench_plant", "bench_family"], "a fix")
+    assert [(r["module"], r["met"]) for r in out["rows"]] == [("bench_plant", True), ("bench_family", True)]
+    assert out["errors"] == {} and out["summary"] == {"rows": 2, "met": 2, "not_met": 0}
+    assert out["rerun"]["why"] == "a fix" and out["generated"] == "then"
+    assert "Re-run at now" in to_markdown(out)
