@@ -506,3 +506,33 @@ def v3b_residuals(layout: dict[str, Any]) -> np.ndarray:
          max(0.0, 0.03 - x["jf_margin_design"]) / 0.01, max(0.0, 0.03 - x["jf_margin_dense"]) / 0.01,
          (x["jf_c"] - 8.0695) / 0.40, math.log(x["jf_J"] / 109.84) / 0.1]
     return np.array([f(v) for v in r])
+
+
+#: The trends plant v3 misses (docs/calibration.md, "What plant v3 misses").
+MISSED_TRENDS = ("spring", "inerter", "wobble_roll_low_speed")
+
+
+def trend_probes(layout: dict[str, Any] | None = None) -> list[dict[str, Any]]:
+    """The evidence for the missed trends: every calibrated value with bounds moved alone to
+    each bound (total mass kept), and which of the qualitative trends
+    (:func:`synth.calibration.trends.all_trends`) then hold (≈ 12 s per probe, 41 probes
+    for plant v3).  Returns one record per probe: ``probe`` ("path=lo|hi value", or
+    "as given"), ``trends`` (name → holds) and ``flips`` (the :data:`MISSED_TRENDS` that
+    hold there)."""
+    from synth.calibration.trends import all_trends
+
+    base = ps.load_layout() if layout is None else layout
+
+    def probe(label: str, lay: dict[str, Any]) -> dict[str, Any]:
+        held = {t.name: bool(t.holds) for t in all_trends(PlantEvaluator(ps.parameters_of(lay)))}
+        return {"probe": label, "trends": held, "flips": [t for t in MISSED_TRENDS if held.get(t)]}
+
+    out = [probe("as given", base)]
+    for path, info in base["provenance"].items():
+        if info["status"] != "calibrated" or "bounds" not in info:
+            continue
+        for end, value in zip(("lo", "hi"), info["bounds"]):
+            lay = copy.deepcopy(base)
+            ps.set_path(lay, path, value)
+            out.append(probe(f"{path}={end} {value}", keep_total_mass(lay)))
+    return out

@@ -112,3 +112,28 @@ def test_v3_probe_ties_agree_with_the_damper_optimum():
     assert probe == {(jf["roll_deg"], jf["speed"])} | {(t["roll_deg"], t["speed"]) for t in jf["ties"]}
     per, arg = V.jf_per_trim(fr, jf["c"])
     assert per.max() == pytest.approx(jf["J"], rel=1e-12)
+
+
+def test_trend_probes_visit_every_bounded_calibrated_value_at_both_bounds(monkeypatch):
+    from types import SimpleNamespace
+
+    from synth.calibration import trends, v3_fit as V
+
+    seen = []
+
+    def fake_trends(evaluator):
+        seen.append(evaluator)
+        # the spring trend "holds" at the third probe only
+        return [SimpleNamespace(name="spring", holds=len(seen) == 3),
+                SimpleNamespace(name="damper_frequencies", holds=True)]
+
+    monkeypatch.setattr(trends, "all_trends", fake_trends)
+    monkeypatch.setattr(V, "PlantEvaluator", lambda params: SimpleNamespace(params=params))
+    layout = ps.load_layout()
+    bounded = [p for p, i in layout["provenance"].items() if i["status"] == "calibrated" and "bounds" in i]
+    out = V.trend_probes(layout)
+    assert len(out) == 1 + 2 * len(bounded) == len(seen)
+    assert out[0]["probe"] == "as given"
+    labels = {r["probe"].split("=")[0] for r in out[1:]}
+    assert labels == set(bounded)
+    assert [r["flips"] for r in out[:4]] == [[], [], ["spring"], []]
