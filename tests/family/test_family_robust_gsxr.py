@@ -12,7 +12,8 @@ from synth.family.problem import admittance_of, family_problem
 def test_a_robust_sc2_is_admissible_on_every_design_variant_of_the_default_family():
     fam = family_problem(None, workers=2)
     assert len(fam) == 9 * 560
-    res = optimize_network("SC-2", fam.problem, None, "Jf", n_random=0, max_iter=60)
+    # the optimiser's default starts: on plant v3 the hand start alone ends inadmissible
+    res = optimize_network("SC-2", fam.problem, None, "Jf", n_random=4, max_iter=60)
     num, den = admittance_of("SC-2", res.params)
     for build in fam.builds:            # each variant on its own, from its own grid
         own = DesignProblem(build.grid, None)
