@@ -31,6 +31,7 @@ import numpy as np
 
 from synth.calibration import damper as D
 from synth.calibration import damper_fit as F
+from synth.calibration import trends as TR
 from synth.calibration import parameter_set as ps
 from synth.calibration.artefact import build_points
 from synth.calibration.calibrate import DAMPER_FIT_PARAMETERS
@@ -519,12 +520,10 @@ def trend_probes(layout: dict[str, Any] | None = None) -> list[dict[str, Any]]:
     for plant v3).  Returns one record per probe: ``probe`` ("path=lo|hi value", or
     "as given"), ``trends`` (name → holds) and ``flips`` (the :data:`MISSED_TRENDS` that
     hold there)."""
-    from synth.calibration.trends import all_trends
-
     base = ps.load_layout() if layout is None else layout
 
     def probe(label: str, lay: dict[str, Any]) -> dict[str, Any]:
-        held = {t.name: bool(t.holds) for t in all_trends(PlantEvaluator(ps.parameters_of(lay)))}
+        held = {t.name: bool(t.holds) for t in TR.all_trends(PlantEvaluator(ps.parameters_of(lay)))}
         return {"probe": label, "trends": held, "flips": [t for t in MISSED_TRENDS if held.get(t)]}
 
     out = [probe("as given", base)]
