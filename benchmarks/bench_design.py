@@ -235,7 +235,12 @@ def _jt_previous(grid, num, den):
 
 def _jt_rows(grid, num, den, size, repeats, python_control_s=None) -> list[dict]:
     """J_t by the Hessenberg path (default threads, and one thread) against the previous
-    implementation in the same run; wall and CPU times, and the load when measured."""
+    implementation in the same run; wall and CPU times, and the load when measured.
+
+    At least 21 repeats: a call takes ~40 ms, and on a shared 2-core runner the speed of
+    each core drifts by up to 1.7× over seconds (measured here), so 5 repeats can all fall
+    in one slow spell."""
+    repeats = max(repeats, 21)
     assert np.isclose(jt(grid, num, den).J, _jt_previous(grid, num, den).J, rtol=1e-9)
     base, _ = measure(lambda: _jt_previous(grid, num, den), repeats)
     base_cpu = cpu_median(lambda: _jt_previous(grid, num, den), repeats)

@@ -249,7 +249,7 @@ def closed_loop_eigenvalues(plant, num: np.ndarray, den: np.ndarray) -> np.ndarr
     loop = steering_loop(plant)
     if is_stiff(num, den):
         return np.linalg.eigvals(closed_loop_matrices(loop, num, den))
-    return hessenberg_eigenvalues(closed_loop_hessenberg(loop, num, den))
+    return closed_loop_hessenberg_eigenvalues(loop, num, den)
 
 
 # ------------------------------------------------------------------------------ Hessenberg path
@@ -343,26 +343,70 @@ def closed_loop_hessenberg(plant, num: np.ndarray, den: np.ndarray,
     Similar to :func:`closed_loop_matrices` (same eigenvalues; a right eigenvector [x; x_c]
     there is [T x_c; Q⁻¹x] here, T the compensator's change of realisation), built in
     O(n²) per model from cached data.  ``models``: indices of the models to build (default
-    all), e.g. the active trims of a constraint-generation loop; rows follow that order."""
-    loop = hessenberg_loop(plant)
-    H, beta, caq, ca2q, cab = loop.H, loop.beta, loop.caq, loop.ca2q, loop.cab
-    if models is not None:
-        idx = np.asarray(models, dtype=np.intp)
-        H, beta, caq, ca2q, cab = H[idx], beta[idx], caq[idx], ca2q[idx], cab[idx]
-    comp = observer_form(realize_admittance(num, den))
-    m, n = caq.shape
-    nc = comp.order
-    gain = _loop_gain(comp, cab)
-    k_x = -(comp.b_inf * ca2q + comp.D * caq) / gain[:, None]   # T = k_x Q ξ + k_c x_c
-    out = np.empty((m, nc + n, nc + n))
-    out[:, nc:, nc:] = H
-    out[:, nc, nc:] += beta[:, None] * k_x
-    if nc:
-        out[:, :nc, :nc] = comp.A
-        out[:, :nc, nc:] = comp.B[None, :, None] * caq[:, None, :]
-        out[:, nc:, :nc] = 0.0
-        out[:, nc, nc - 1] = -beta / gain       # k_c = −e_n/gain
-    return out
+    all), e.g. the active trims of a constraint-generation loop; rows follow that order.
+    The result is a view whose models are each stored column by column (LAPACK's order)."""
+    builder = _HessenbergBuilder(hessenberg_loop(plant), num, den, models)
+    work = np.empty((builder.count, builder.size, builder.size))
+    builder.fill(work, 0, builder.count)
+    return np.swapaxes(work, 1, 2)
+
+
+class _HessenbergBuilder:
+    """Writes closed-loop Hessenberg matrices straight into LAPACK's column order, a
+    slice of models at a time, so that the eigenvalue workers build their own chunks
+    (in parallel, cache-hot) and no transposing copy of the whole stack is needed."""
+
+    def __init__(self, loop: HessenbergLoop, num: np.ndarray, den: np.ndarray,
+                 models: np.ndarray | None = None):
+        H, beta, caq, ca2q, cab = loop.H, loop.beta, loop.caq, loop.ca2q, loop.cab
+        if models is not None:
+            idx = np.asarray(models, dtype=np.intp)
+            H, beta, caq, ca2q, cab = H[idx], beta[idx], caq[idx], ca2q[idx], cab[idx]
+        comp = observer_form(realize_admittance(num, den))
+        gain = _loop_gain(comp, cab)
+        self.comp = comp
+        self.nc = comp.order
+        self.count, n = caq.shape
+        self.size = self.nc + n
+        self.HT = np.swapaxes(H, 1, 2)                       # column order of each H
+        self.caq = caq
+        # T = k_x Q ξ + k_c x_c: the first plant row gains β·k_x, and k_c = −e_n/gain
+        self.feedback_row = beta[:, None] * (-(comp.b_inf * ca2q + comp.D * caq) / gain[:, None])
+        self.coupling = -beta / gain
+
+    def fill(self, work: np.ndarray, lo: int, hi: int) -> None:
+        """work[k] ← the transpose of closed-loop matrix lo + k, for k < hi − lo."""
+        nc, k = self.nc, hi - lo
+        W = work[:k]
+        W[:, nc:, nc:] = self.HT[lo:hi]
+        W[:, nc:, nc] += self.feedback_row[lo:hi]
+        if nc:
+            W[:, :nc, :nc] = self.comp.A.T
+            W[:, nc:, :nc] = self.caq[lo:hi, :, None] * self.comp.B[None, None, :]
+            W[:, :nc, nc:] = 0.0
+            W[:, nc - 1, nc] = self.coupling[lo:hi]
+
+    def matrices(self, index) -> np.ndarray:
+        """The closed-loop matrices at ``index`` (C order), e.g. for a fallback solver."""
+        idx = np.asarray(index, dtype=np.intp)
+        work = np.empty((self.count, self.size, self.size))
+        self.fill(work, 0, self.count)
+        return np.swapaxes(work[idx], 1, 2).copy()
+
+
+class _StackSource:
+    """A given stack of Hessenberg matrices, copied chunk by chunk into LAPACK's order
+    (dhseqr overwrites its input; the caller's stack is left alone)."""
+
+    def __init__(self, H: np.ndarray):
+        self.H = H
+        self.count, self.size, _ = H.shape
+
+    def fill(self, work: np.ndarray, lo: int, hi: int) -> None:
+        work[:hi - lo] = np.swapaxes(self.H[lo:hi], 1, 2)
+
+    def matrices(self, index) -> np.ndarray:
+        return self.H[np.asarray(index, dtype=np.intp)]
 
 
 def _loop_gain(comp: CompensatorRealization, cab: np.ndarray) -> np.ndarray:
@@ -377,28 +421,59 @@ def hessenberg_eigenvalues(H: np.ndarray, threads: int | None = None) -> np.ndar
     """Eigenvalues of a stack of upper Hessenberg matrices (m, N, N) by LAPACK dhseqr.
 
     ``threads``: worker threads (default :func:`eig_threads`); the LAPACK call releases the
-    GIL, so the stack is split into that many contiguous parts.  Each matrix is computed
-    alone by the same code, so the result does not depend on the thread count."""
+    GIL.  Each matrix is computed alone by the same code, so the result does not depend on
+    the thread count or on which thread took which matrix."""
     H = np.asarray(H, float)
-    m, N, _ = H.shape
+    return _eigenvalues(_StackSource(H), threads)
+
+
+def closed_loop_hessenberg_eigenvalues(plant, num: np.ndarray, den: np.ndarray,
+                                       models: np.ndarray | None = None,
+                                       threads: int | None = None) -> np.ndarray:
+    """Eigenvalues of :func:`closed_loop_hessenberg`'s matrices, each worker building the
+    chunks it solves (same values as ``hessenberg_eigenvalues(closed_loop_hessenberg(...))``,
+    bit for bit)."""
+    return _eigenvalues(_HessenbergBuilder(hessenberg_loop(plant), num, den, models), threads)
+
+
+#: Models per chunk handed to a worker at a time: small enough that a worker on a busy
+#: core takes fewer chunks (the two cores of a shared runner are rarely equally fast:
+#: measured, one of them often runs 1.5× slower), large enough that the Python cost per
+#: chunk (~20 µs) stays below 2 % of its QR iterations (~80 µs per 25-state model).
+CHUNKS_PER_THREAD = 8
+MIN_CHUNK = 16
+
+
+def _eigenvalues(source, threads: int | None) -> np.ndarray:
+    m, N = source.count, source.size
     if N == 0:
         return np.zeros((m, 0), complex)
-    # each matrix in Fortran (column-major) order, as LAPACK expects; dhseqr overwrites it
-    work = np.ascontiguousarray(np.swapaxes(H, 1, 2))
     wr = np.empty((m, N))
     wi = np.empty((m, N))
+    if m == 0:
+        return wr + 1j * wi
     threads = eig_threads() if threads is None else max(1, int(threads))
-    parts = min(threads, max(1, m // 32))
-    bounds = np.linspace(0, m, parts + 1).astype(int)
-    if parts == 1:
-        bad = _dhseqr_range(work, wr, wi, 0, m)
+    threads = max(1, min(threads, m // MIN_CHUNK))
+    if threads == 1:
+        chunk = min(m, 64)          # a cache-sized work buffer
     else:
-        futures = [_executor().submit(_dhseqr_range, work, wr, wi, lo, hi)
-                   for lo, hi in zip(bounds[1:-1], bounds[2:])]
-        bad = _dhseqr_range(work, wr, wi, 0, bounds[1])
-        bad = bad + [i for f in futures for i in f.result()]
+        chunk = max(MIN_CHUNK, -(-m // (threads * CHUNKS_PER_THREAD)))
+    starts = iter(range(0, m, chunk))          # shared: next() is atomic under the GIL
+
+    def worker() -> list[int]:
+        work = np.empty((min(chunk, m), N, N))
+        failed: list[int] = []
+        for lo in starts:
+            hi = min(lo + chunk, m)
+            source.fill(work, lo, hi)
+            failed += [lo + i for i in _dhseqr_range(work, wr[lo:hi], wi[lo:hi], 0, hi - lo)]
+        return failed
+
+    futures = [_executor().submit(worker) for _ in range(threads - 1)]
+    bad = worker() + [i for f in futures for i in f.result()]
     if bad:                                          # QR iteration did not converge: rare
-        wr[bad], wi[bad] = _fallback(H[bad])
+        bad = sorted(bad)
+        wr[bad], wi[bad] = _fallback(source.matrices(bad))
     return wr + 1j * wi
 
 
@@ -409,7 +484,8 @@ def _fallback(H: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def _dhseqr_range(work: np.ndarray, wr: np.ndarray, wi: np.ndarray, lo: int, hi: int
                   ) -> list[int]:
-    """dhseqr on matrices lo…hi−1 of ``work`` in place; indices where it failed."""
+    """dhseqr on matrices lo…hi−1 of ``work`` (each stored column by column) in place,
+    eigenvalues into rows lo…hi−1 of ``wr``/``wi`` (C-contiguous); indices where it failed."""
     fn = _dhseqr()
     N = work.shape[1]
     c_int = ctypes.c_int

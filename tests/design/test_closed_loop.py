@@ -207,3 +207,93 @@ def test_ordinary_compensators_are_not_stiff():
     for text, values in (("c", {"c": 6.944}), ("s(k,c,b)", {"k": 958.2, "c": 9.577, "b": 0.4358}),
                          ("p(k,s(c,b))", {"k": 400.0, "c": 9.0, "b": 0.5})):
         assert not is_stiff(*parse(text).admittance(values))
+
+
+def _scheduling_grid():
+    return synthetic_grid(rolls_deg=(0, 15, 30, 45), speeds=tuple(range(10, 70, 2)), extra_modes=3)
+
+
+def test_workers_building_their_own_chunks_give_the_same_bits():
+    """The fused path (each worker writes its chunk straight into LAPACK's column order)
+    against building the whole stack first, on all models and on a subset."""
+    from synth.design.closed_loop import closed_loop_hessenberg_eigenvalues
+    grid = _scheduling_grid()
+    num, den = resolve_network("SC-4").admittance(HAND_DESIGNS["SC-4"])
+    whole = hessenberg_eigenvalues(np.ascontiguousarray(closed_loop_hessenberg(grid, num, den)), 1)
+    for threads in (1, 2):
+        assert np.array_equal(closed_loop_hessenberg_eigenvalues(grid, num, den, threads=threads),
+                              whole)
+    idx = np.array([5, 0, 77, 31])
+    assert np.array_equal(closed_loop_hessenberg_eigenvalues(grid, num, den, models=idx), whole[idx])
+
+
+def test_a_slow_core_gets_fewer_chunks(monkeypatch):
+    """The models are handed out a chunk at a time, not split in fixed halves: while the
+    pool's worker is held on its first chunk, the calling thread takes all the others.
+    (With the former fixed halves the caller stopped at half and this timed out.)"""
+    import threading
+
+    from synth.design import closed_loop
+    grid = _scheduling_grid()
+    num, den = resolve_network("SC-3").admittance(HAND_DESIGNS["SC-3"])
+    reference = closed_loop.closed_loop_hessenberg_eigenvalues(grid, num, den, threads=1)
+    monkeypatch.setattr(closed_loop, "MIN_CHUNK", 4)
+    real = closed_loop._dhseqr_range
+    caller = threading.get_ident()
+    taken = {"caller": 0, "pool": 0}
+    released = threading.Event()
+    chunk = max(4, -(-len(grid) // (2 * closed_loop.CHUNKS_PER_THREAD)))   # as _eigenvalues
+    n_chunks = -(-len(grid) // chunk)
+    assert n_chunks >= 8
+
+    def held(work, wr, wi, lo, hi):
+        if threading.get_ident() == caller:
+            taken["caller"] += 1
+            if taken["caller"] == n_chunks - 1:
+                released.set()
+        else:
+            taken["pool"] += 1
+            assert released.wait(timeout=20), "the caller stopped before the other chunks"
+        return real(work, wr, wi, lo, hi)
+
+    monkeypatch.setattr(closed_loop, "_dhseqr_range", held)
+    ev = closed_loop.closed_loop_hessenberg_eigenvalues(grid, num, den, threads=2)
+    assert taken == {"caller": n_chunks - 1, "pool": 1}
+    assert np.array_equal(ev, reference)
+
+
+@pytest.mark.parametrize("fused", [True, False])
+def test_a_failed_qr_falls_back_on_that_model(monkeypatch, fused):
+    """dhseqr reporting non-convergence on one model (its chunk's copy is poisoned with
+    NaN, which no QR sweep deflates) sends that model, and only it, to numpy's eigvals,
+    rebuilt clean from either source of matrices."""
+    from synth.design import closed_loop
+    grid = _scheduling_grid()
+    num, den = resolve_network("SC-3").admittance(HAND_DESIGNS["SC-3"])
+    M = np.ascontiguousarray(closed_loop_hessenberg(grid, num, den))
+    good = hessenberg_eigenvalues(M, 1)
+    bad_model = 37
+    fallen_back = []
+    real_fallback, real_eigenvalues = closed_loop._fallback, closed_loop._eigenvalues
+
+    def fallback(H):
+        fallen_back.append(H.shape[0])
+        return real_fallback(H)
+
+    def poisoned(source, threads):
+        clean = source.fill
+
+        def fill(work, lo, hi):
+            clean(work, lo, hi)
+            if hi - lo < source.count and lo <= bad_model < hi:   # a worker's chunk only
+                work[bad_model - lo] = np.nan
+        source.fill = fill
+        return real_eigenvalues(source, threads)
+
+    monkeypatch.setattr(closed_loop, "_fallback", fallback)
+    monkeypatch.setattr(closed_loop, "_eigenvalues", poisoned)
+    ev = (closed_loop.closed_loop_hessenberg_eigenvalues(grid, num, den, threads=2) if fused
+          else hessenberg_eigenvalues(M, threads=2))
+    assert fallen_back == [1]
+    assert np.array_equal(np.delete(ev, bad_model, 0), np.delete(good, bad_model, 0))
+    assert _set_distance(ev[bad_model:bad_model + 1], good[bad_model:bad_model + 1]) < 1e-10
