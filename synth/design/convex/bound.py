@@ -182,11 +182,13 @@ def order_bound(grid: ModelGrid, fr: FrequencyResponseSet, orders: Iterable[int]
                    if mcmillan_degree(a, b) <= n]
         # the extra notch/random slots (see generated_starts) where the chain has no
         # better start: degrees 1 and 2; above, degree n − 1's optimum carries its basin
-        generated, tried = generated_starts(family, design, prob, restarts, seed + n, cache,
-                                            extra_classes=extra_classes and n <= 2)
+        generated, tried, classes = generated_starts(family, design, prob, restarts,
+                                                     seed + n, cache,
+                                                     extra_classes=extra_classes and n <= 2)
         try:
             res = best_of_runs(family, design, forced + generated, settings, prob,
-                               time.perf_counter(), always=len(forced))
+                               time.perf_counter(), always=len(forced),
+                               classes=[""] * len(forced) + classes)
         except InfeasibleError as exc:
             raise InfeasibleError(f"order {n}: no stabilising start ({exc}); tried "
                                   f"{len(forced)} continuation/given start(s) and {tried}"

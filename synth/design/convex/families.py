@@ -44,6 +44,17 @@ def _none(m: int) -> Rows:
     return np.zeros((0, m)), np.zeros((0, m))
 
 
+#: Notch-like biquadratic starts of the degree-2 PR family: (ω_poles/ω_zeros, ζ_zeros,
+#: ζ_poles).  The first shape alone served plant v2; on plant v3 none of its four members
+#: stabilises (the 3 rad/s weave goes unstable), so the notch class never ran and the cold
+#: convex SC-5 ended at J_f 38.26 in the damper-like basin, against SQP's 37.27 from the
+#: study's SC-4 notch.  The second shape (a notch with a peak just above it, like that
+#: optimum: zeros 27.9 rad/s ζ 0.14, poles 30.9 rad/s ζ 0.19) has stabilising members at
+#: 0.5 and 0.7 ω_s, and a run from them reaches 37.27 (``docs/design_notes.md``, "Starts
+#: of the convex method").
+NOTCH_SHAPES = ((0.8, 0.1, 0.5), (1.1, 0.15, 0.2))
+
+
 @dataclass(frozen=True)
 class DesignFamily:
     """A searched set of admittances N/D with deg N, deg D ≤ ``degree``.
@@ -129,18 +140,23 @@ class DesignFamily:
         each scaled so that |Y(jω_s)| = c (Y is linear in the scale element).
 
         Fixed structures: their natural parameterisation (SC-2: ωn, ζ; SC-3: ωn, ζ; SC-4:
-        ωn, ζ1, ζ2).  PR family of degree 2: biquadratics (ω1 = ωn, ζ1 = 0.1; ω2 = 0.8ωn,
-        ζ2 = 0.5; PR by the theorem) for the same ωn; other degrees: none (they start from
+        ωn, ζ1, ζ2).  PR family of degree 2: notch-like biquadratics, zeros ω1 = ωn and
+        poles ω2, for the same ωn in two shapes (:data:`NOTCH_SHAPES`: poles below the
+        zeros, a broad rise before a notch; poles just above them, a notch followed by a
+        peak; both PR by the biquadratic theorem); other degrees: none (they start from
         lower-degree optima).
         """
         if not self.fixed_structure:
             if self.degree != 2:
                 return []
             out = []
-            for wn in omega_s * np.array([0.5, 0.7, 1.0, 1.4]):     # notch-like biquadratics
-                num, den = np.array([1.0, 0.2 * wn, wn**2]), np.array([1.0, 0.8 * wn, 0.64 * wn**2])
-                y = abs(np.polyval(num, 1j * omega_s) / np.polyval(den, 1j * omega_s))
-                out.append((num * c / y, den))
+            for ratio, zeta_num, zeta_den in NOTCH_SHAPES:
+                for wn in omega_s * np.array([0.5, 0.7, 1.0, 1.4]):
+                    wd = ratio * wn
+                    num = np.array([1.0, 2 * zeta_num * wn, wn**2])
+                    den = np.array([1.0, 2 * zeta_den * wd, wd**2])
+                    y = abs(np.polyval(num, 1j * omega_s) / np.polyval(den, 1j * omega_s))
+                    out.append((num * c / y, den))
             return out
         out = []
         for wn in omega_s * np.array([0.05, 0.2, 0.5, 0.75, 1.0, 1.5]):

@@ -400,10 +400,10 @@ def optimize_convex(network: Any = None, grid: ModelGrid | None = None,
     t0 = time.perf_counter()
     prob = problem_for(design, family, settings)
     given = [as_admittance(s) for s in starts] + sqp_starts
-    generated, tried = generated_starts(family, design, prob, restarts, seed)
+    generated, tried, classes = generated_starts(family, design, prob, restarts, seed)
     try:
         result = best_of_runs(family, design, given + generated, settings, prob, t0,
-                              always=len(given))
+                              always=len(given), classes=[""] * len(given) + classes)
     except InfeasibleError as exc:
         raise InfeasibleError(f"no stabilising start for {family.name} degree "
                               f"{family.degree}: {exc}; tried {len(given)} given/SQP "
@@ -463,9 +463,11 @@ def with_sqp_comparison(result: "ConvexResult", sqp_info: dict | None) -> "Conve
 
 def generated_starts(family: DesignFamily, design: DesignProblem, prob: Any, restarts: int,
                      seed: int, cache: dict | None = None, extra_classes: bool = True
-                     ) -> tuple[list[tuple[np.ndarray, np.ndarray]], str]:
-    """The method's own starts (see :func:`optimize_convex`) and a sentence saying what
-    was tried (for the error message when none stabilises).
+                     ) -> tuple[list[tuple[np.ndarray, np.ndarray]], str, list[str]]:
+    """The method's own starts (see :func:`optimize_convex`), a sentence saying what
+    was tried (for the error message when none stabilises), and each start's class:
+    ``"notch"`` or ``"random"`` for the extra slots below, ``""`` for the others
+    (:func:`best_of_runs` continues the best screened run of each named class).
 
     ``extra_classes``: for the PR family, one more start from each class (notch-like
     biquadratics, random PR functions) not among the ``restarts`` + 1 chosen by start
@@ -489,7 +491,7 @@ def generated_starts(family: DesignFamily, design: DesignProblem, prob: Any, res
         hand = screen_starts(prob, family, hand_starts(family), 2)
         chosen = hand + screen_starts(prob, family, damper + spread, restarts + 1)
         return chosen, (words + f", the hand design and {len(spread)} spread "
-                        f"{family.name} members ({len(chosen)} admissible)")
+                        f"{family.name} members ({len(chosen)} admissible)"), [""] * len(chosen)
     cands = [Start(n, d, "damper", "best damper") for n, d in damper]
     # without a stabilising damper stabilising starts are rare: spread the size as well,
     # draw more random ones and check every candidate (eigenvalues) until enough are found
@@ -526,18 +528,20 @@ def generated_starts(family: DesignFamily, design: DesignProblem, prob: Any, res
     # start (J_f 39.9) or a random one (J_f 99) reaches SQP's 25.33; with all slots
     # filled by start J_f those were never run.  The screening steps (best_of_runs) then
     # choose by the convex method's own progress.
-    for group in (notches, randoms) if extra_classes else ():
+    classes = [""] * len(picked)
+    for name, group in (("notch", notches), ("random", randoms)) if extra_classes else ():
         if {id(p) for p in picked} & {id(g) for g in group}:
             continue
         one, more = pick_starts(design, group, 1, exhaustive=not scan.stable)
         picked += one
+        classes += [name] * len(one)
         for k in ("candidates", "checked", "admissible"):
             log[k] += more[k]
     words += (f", {plog['networks']} small networks' element values optimised "
               f"({plog['admissible']} stabilising), {log['candidates']} network/random PR "
               f"candidates in {log['groups']} groups ({log['checked']} checked by "
               f"eigenvalues, {log['admissible']} admissible)")
-    return [(p.num, p.den) for p in picked], words
+    return [(p.num, p.den) for p in picked], words, classes
 
 
 def hand_starts(family: DesignFamily) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -565,11 +569,18 @@ def damper_starts(family: DesignFamily, c: float, omega_s: float, restarts: int
 
 def best_of_runs(family: DesignFamily, design: DesignProblem,
                  starts: list[tuple[np.ndarray, np.ndarray]], settings: ConvexSettings,
-                 prob: Any, t0: float, always: int = 0) -> ConvexResult:
+                 prob: Any, t0: float, always: int = 0,
+                 classes: Sequence[str] | None = None) -> ConvexResult:
     """Screen every start for ``settings.screen_steps`` steps, continue the
-    ``settings.keep`` best and the first ``always`` (given / SQP starts: the guarantee
-    "never worse than a given start" needs them run) to convergence, return the best
-    verified run."""
+    ``settings.keep`` best, the first ``always`` (given / SQP starts: the guarantee
+    "never worse than a given start" needs them run) and the best of each named class
+    in ``classes`` (one name per start, "" for none) to convergence, return the best
+    verified run.
+
+    Why the classes: a few screening steps do not predict where a run ends either.  On
+    plant v3 the notch start screens at J_f 51.5 after 4 steps, behind the damper-like
+    starts' 38.26, and then goes on to SQP's 37.27 in 19 steps; chosen by the screened
+    J_f alone it was never continued."""
     def runner(start, how: ConvexSettings) -> ConvexRun:
         if family.fixed_structure:
             return run_structured(prob, family, start, how)
@@ -594,6 +605,13 @@ def best_of_runs(family: DesignFamily, design: DesignProblem,
     runs.sort(key=lambda item: item[0].J)
     chosen = runs[: max(settings.keep, 1)]
     chosen += [item for item in forced if all(item[1] != c[1] for c in chosen)]
+    if classes is not None:             # item[1]: the log entry, one per start, in order
+        best_of_class: dict[str, tuple[ConvexRun, int]] = {}
+        for item in runs:                                   # sorted: the first is the best
+            if classes[item[1]]:
+                best_of_class.setdefault(classes[item[1]], item)
+        chosen += [item for item in best_of_class.values()
+                   if all(item[1] != c[1] for c in chosen)]
     finals = []
     for run, i in chosen:
         if run.stop_reason.startswith("max_steps"):       # screening cut it short
