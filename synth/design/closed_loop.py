@@ -344,11 +344,13 @@ def closed_loop_hessenberg(plant, num: np.ndarray, den: np.ndarray,
     there is [T x_c; Q⁻¹x] here, T the compensator's change of realisation), built in
     O(n²) per model from cached data.  ``models``: indices of the models to build (default
     all), e.g. the active trims of a constraint-generation loop; rows follow that order.
-    The result is a view whose models are each stored column by column (LAPACK's order)."""
+    The result is C-contiguous, as before the eigenvalue workers built their own chunks:
+    the gradients of SQP and the search (einsum and solves over these matrices) then see
+    the same memory order, and their results the same bits."""
     builder = _HessenbergBuilder(hessenberg_loop(plant), num, den, models)
     work = np.empty((builder.count, builder.size, builder.size))
     builder.fill(work, 0, builder.count)
-    return np.swapaxes(work, 1, 2)
+    return np.ascontiguousarray(np.swapaxes(work, 1, 2))
 
 
 class _HessenbergBuilder:

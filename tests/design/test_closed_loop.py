@@ -297,3 +297,13 @@ def test_a_failed_qr_falls_back_on_that_model(monkeypatch, fused):
     assert fallen_back == [1]
     assert np.array_equal(np.delete(ev, bad_model, 0), np.delete(good, bad_model, 0))
     assert _set_distance(ev[bad_model:bad_model + 1], good[bad_model:bad_model + 1]) < 1e-10
+
+
+def test_closed_loop_hessenberg_is_c_contiguous():
+    """The stack the gradients read keeps its memory order: a transposed-layout view (the
+    workers' own layout) changed the search's J_f in the 10th digit (einsum and solves
+    over it sum in another order) and, through ties, which optimum a family stored."""
+    grid = _scheduling_grid()
+    num, den = resolve_network("SC-3").admittance(HAND_DESIGNS["SC-3"])
+    assert closed_loop_hessenberg(grid, num, den).flags.c_contiguous
+    assert closed_loop_hessenberg(grid, num, den, models=[3, 1]).flags.c_contiguous
