@@ -71,17 +71,67 @@ def test_notch_starts_include_stabilising_ones_on_the_shipped_plant():
     assert stable[4] and stable[5]
 
 
+#: SQP's SC-5 on the shipped plant v3 with its default starts (hand + nine network
+#: optima; `python -m benchmarks --quick --only convex`, J_sqp): the cold convex bar.
+SQP_SC5_V3 = 37.269134
+
+
 @pytest.mark.slow
-def test_cold_convex_sc5_reaches_the_notch_basin_on_the_shipped_plant():
+def test_cold_convex_sc5_is_not_worse_than_sqp_on_the_shipped_plant():
     """Cold starts, no SQP: 38.26 (the damper-like basin) before the notch shape and the
-    class continuation; 37.29 after, 0.07 % above SQP's 37.27 from the study's SC-4
-    notch (the convex run then stalls at a mode on clause (a)'s line; see
-    docs/design_notes.md, "Starts of the convex method")."""
+    class continuation; 37.29 with them (the run stalled at a mode on clause (a)'s
+    line); 37.2686 with the mode rows, below SQP's 37.2691."""
     from synth.design.convex import optimize_convex
+    grid, fr = _shipped()
+    result = optimize_convex("SC-5", grid, fr, sqp=None)
+    assert result.J <= SQP_SC5_V3
+
+
+def _shipped():
     from synth.design.plant_source import PlantNotAvailableError, load_plant
     try:
-        grid, fr = load_plant(None)
+        return load_plant(None)
     except PlantNotAvailableError:
         pytest.skip("shipped plant absent")
-    result = optimize_convex("SC-5", grid, fr, sqp=None)
-    assert result.J < 37.30
+
+
+#: Where the cold notch run used to stall (scaled to d₂ = 1): J_f 37.2874, a mode at
+#: λ ≈ −0.00100 + 3.75j at (18°, 7 m/s), on clause (a)'s line.
+STALL_NUM = np.array([11.40482578, 90.33698659, 8762.0082078])
+STALL_DEN = np.array([1.0, 11.86377276, 940.46295037])
+
+
+def test_mode_rows_hold_the_mode_on_the_line_and_predict_its_motion():
+    """The stall point has a row for its (18°, 7 m/s) mode at 3.75 rad/s, and the row's
+    first-order Re λ matches the eigenvalues of the perturbed closed loop (an independent
+    computation: dhseqr on the new design) to second order."""
+    from synth.design.closed_loop import closed_loop_eigenvalues
+    from synth.design.convex.iterative import (
+        _scale, _unscale, linearize, mode_rows, problem_for)
+    from synth.design.problem import DesignProblem
+    grid, fr = _shipped()
+    design = DesignProblem(grid, fr)
+    family = pr_family(2)
+    prob = problem_for(design, family)
+    n, d = _scale(STALL_NUM, prob.omega_s), _scale(STALL_DEN, prob.omega_s)
+    lead = np.abs(d).max()
+    lin = linearize(prob, n / lead, d / lead)
+    settings = ConvexSettings()
+    rows = mode_rows(prob, lin, settings)
+    assert 1 <= rows.count <= 24
+    ev0 = closed_loop_eigenvalues(design, STALL_NUM, STALL_DEN)
+    i, lam = int(rows.trims[0]), rows.modes[0]       # row 0: the mode nearest the line
+    assert (grid.roll_deg[i], grid.speed[i]) == (18.0, 7.0)
+    assert lam.imag == pytest.approx(3.75, abs=0.01) and -1e-5 < lam.real + 1e-3 <= 0
+    assert np.min(np.abs(ev0[i] - lam)) < 1e-9       # the same design, rescaled
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        step = 1e-4 * rng.standard_normal(6) * np.r_[lin.n, lin.d]
+        n1, d1 = lin.n + step[:3], lin.d + step[3:]
+        # row − ε = κ·(Re(ψ(λ_k; x)/ψ') − (Re λ_k + σ)) and δλ = −ψ(λ_k; x)/ψ'
+        row = rows.bn[0] @ n1 + rows.bd[0] @ d1 + rows.cs[0] - settings.stability_margin
+        predicted = -row / rows.kappa[0] - (lam.real + 1e-3)
+        ev1 = closed_loop_eigenvalues(design, _unscale(n1, prob.omega_s),
+                                      _unscale(d1, prob.omega_s))[i]
+        moved = ev1[np.argmin(np.abs(ev1 - lam))].real - lam.real
+        assert predicted == pytest.approx(moved, rel=0.02, abs=1e-8)

@@ -470,6 +470,82 @@ def _fill(param: cp.Parameter, rows: np.ndarray, pad: float = 0.0) -> None:
     param.value = out
 
 
+# ---------------------------------------------------------------------------- mode rows
+#: Most rows for modes next to clause (a)'s line per step (worst first).
+MODE_ROWS = 24
+#: A mode gets a row when Re λ + σ ≥ −MODE_BAND·|Im λ| (1/s): within a few sample
+#: spacings of the line (the axis samples are 2 % apart in ω), where a zero can cross
+#: the line between two samples without any sampled row noticing.
+MODE_BAND = 0.05
+
+
+@dataclass(frozen=True)
+class ModeRows:
+    """Linearised clause-(a) rows for single modes: ``bn·n + bd·d + cs ≥ ε`` is
+    κ·(Re(ψ(λ_k; n, d)/ψ_k'(λ_k)) − (Re λ_k + σ)) ≥ 0, i.e. Re λ ≤ −σ to first order
+    (δλ = −ψ(λ_k)/ψ'(λ_k)); κ > 0 scales each row to O(1) over the iterate."""
+
+    bn: np.ndarray
+    bd: np.ndarray
+    cs: np.ndarray
+    kappa: np.ndarray           # each row's scale κ (s)
+    trims: np.ndarray           # the model of each row
+    modes: np.ndarray           # λ_k of each row (1/s, rad/s)
+
+    @property
+    def count(self) -> int:
+        return int(self.cs.size)
+
+    @staticmethod
+    def empty(m: int) -> "ModeRows":
+        return ModeRows(np.zeros((0, m)), np.zeros((0, m)), np.zeros(0), np.zeros(0),
+                        np.zeros(0, dtype=int), np.zeros(0, complex))
+
+
+def mode_rows(prob: Problem, lin: Linearization, settings: ConvexSettings) -> ModeRows:
+    """Rows that hold each oscillatory closed-loop mode of the iterate that lies within
+    :data:`MODE_BAND` of clause (a)'s line Re s = −σ on its own side of it.
+
+    Why: the stability rows Re(ψ/ψ_k) ≥ ε are sampled in ω; a mode sitting on the line
+    changes the phase of ψ/ψ_k only between two samples, so a step may push it over
+    unseen, the exact check rejects every such step and the run stalls with its trust
+    radius at the floor (plant v3, cold convex SC-5: J_f 37.287 with λ = −0.00100 + 3.75j
+    at roll 18°, where SQP goes on to 37.269).  A row on the mode itself sees it."""
+    m = prob.size
+    design = prob.design
+    if design is None:
+        return ModeRows.empty(m)
+    from synth.design.closed_loop import closed_loop_eigenvalues
+    sigma = prob.rule.sigma
+    num, den = _unscale(lin.n, prob.omega_s), _unscale(lin.d, prob.omega_s)
+    ev = closed_loop_eigenvalues(design, num, den)
+    gap = ev.real + sigma
+    near = (np.abs(ev.imag) > prob.rule.cutoff) & (ev.imag > 0) & (gap <= 0) & \
+        (gap >= -MODE_BAND * np.abs(ev.imag))
+    trims, which = np.nonzero(near)
+    if trims.size == 0:
+        return ModeRows.empty(m)
+    order = np.argsort(-gap[trims, which], kind="stable")[:MODE_ROWS]
+    trims, lam = trims[order], ev[trims[order], which[order]]
+    h = 1e-6 * np.maximum(np.abs(lam), 1.0)
+    pts = np.stack([lam, lam + h, lam - h], axis=1)                  # (rows, 3)
+    G = design.grid.subset(trims).response_at(pts, output=0)[..., 0]
+    H = pts * G
+    V = (pts / prob.omega_s)[..., None] ** np.arange(m - 1, -1, -1)   # (rows, 3, m)
+    psi = V @ lin.d + H * (V @ lin.n)                                 # ψ_k at the 3 points
+    dpsi = (psi[:, 1] - psi[:, 2]) / (2 * h)
+    u = 1.0 / dpsi
+    bn = (u[:, None] * H[:, 0, None] * V[:, 0]).real
+    bd = (u[:, None] * V[:, 0]).real
+    target = lam.real + sigma                                          # ≤ 0
+    scale = np.abs(lin.n).max() * np.abs(bn).max(axis=1) + np.abs(lin.d).max() * \
+        np.abs(bd).max(axis=1)
+    kappa = 1.0 / np.maximum(scale, 1e-300)
+    eps = settings.stability_margin
+    return ModeRows(kappa[:, None] * bn, kappa[:, None] * bd, eps - kappa * target, kappa,
+                    trims, lam)
+
+
 # ---------------------------------------------------------------------------- one step
 def _violations(prob: Problem, lin: Linearization, n: np.ndarray, d: np.ndarray, tau: float,
                 eps: float) -> tuple[np.ndarray, np.ndarray]:
@@ -495,10 +571,13 @@ def _worst(v: np.ndarray, count: int) -> np.ndarray:
 
 def solve_step(model: StepModel, prob: Problem, lin: Linearization, family: DesignFamily,
                active: np.ndarray, active_s: np.ndarray, radius: float,
-               settings: ConvexSettings) -> tuple[tuple | None, float, int, np.ndarray, np.ndarray]:
+               settings: ConvexSettings, mode_rows: "ModeRows | None" = None
+               ) -> tuple[tuple | None, float, int, np.ndarray, np.ndarray]:
     """One step by constraint generation; returns ((n, d, τ) or None, solver seconds,
-    rounds, binding performance rows, binding stability rows)."""
+    rounds, binding performance rows, binding stability rows).  ``mode_rows``: the
+    iterate's modes next to clause (a)'s line (:func:`mode_rows`), held in every round."""
     m, P, eps = model.m, model.P, settings.stability_margin
+    extra = mode_rows if mode_rows is not None else ModeRows.empty(m)
     P["n0"].value, P["d0"].value = lin.n, lin.d
     scale = radius * max(np.abs(lin.n).max(), np.abs(lin.d).max())
     if model.kind == "block":               # the trust region acts on θ (set by the caller)
@@ -509,10 +588,11 @@ def solve_step(model: StepModel, prob: Problem, lin: Linearization, family: Desi
     W_all = prob.perf.V / lin.absD[:, None]
     solve_s, sol = 0.0, None
     for rounds in range(1, settings.max_rounds + 1):
-        if active.size > model.K or active_s.size > model.Ks:
+        if active.size > model.K or active_s.size + extra.count > model.Ks:
             raise InfeasibleError("constraint generation exceeded the active-set capacity "
-                                  f"({active.size}/{model.K} performance, {active_s.size}/"
-                                  f"{model.Ks} stability rows); raise ConvexSettings.capacity")
+                                  f"({active.size}/{model.K} performance, "
+                                  f"{active_s.size + extra.count}/{model.Ks} stability rows); "
+                                  "raise ConvexSettings.capacity")
         an, ad = _rows(prob.perf, lin.u_perf, active)
         _fill(P["An"], an)
         _fill(P["Ad"], ad)
@@ -521,9 +601,9 @@ def solve_step(model: StepModel, prob: Problem, lin: Linearization, family: Desi
         _fill(P["Wr"], W_all[f].real)
         _fill(P["Wi"], W_all[f].imag)
         bn, bd = _rows(prob.stab, lin.u_stab, active_s)
-        _fill(P["Bn"], bn)
-        _fill(P["Bd"], bd)
-        _fill(P["cs"], np.zeros(active_s.size), _PAD)
+        _fill(P["Bn"], np.vstack([bn, extra.bn]))
+        _fill(P["Bd"], np.vstack([bd, extra.bd]))
+        _fill(P["cs"], np.concatenate([np.zeros(active_s.size), extra.cs]), _PAD)
         t0 = time.perf_counter()
         out = model.solve()
         solve_s += time.perf_counter() - t0
@@ -604,14 +684,17 @@ def run_convex(prob: Problem, family: DesignFamily, start: tuple[np.ndarray, np.
     active = {k: np.zeros(0, dtype=int) for k in kinds}
     active_s = {k: np.zeros(0, dtype=int) for k in kinds}
     radius, history = settings.trust_radius, [lin.J]
+    modes: ModeRows | None = None
     reason = f"max_steps={settings.max_steps} reached"
     for step in range(settings.max_steps):
         kind = kinds[step % len(kinds)]
         act = np.union1d(active[kind], _worst(lin.ratios.ravel(), settings.initial_active))
         stab_now = (lin.u_stab * prob.stab.psi(n, d)[2]).real.ravel()
         act_s = np.union1d(active_s[kind], _worst(-stab_now, settings.initial_active // 2))
+        if modes is None:
+            modes = mode_rows(prob, lin, settings)
         sol, solve_s, rounds, active[kind], active_s[kind] = solve_step(
-            models[kind], prob, lin, family, act, act_s, radius, settings)
+            models[kind], prob, lin, family, act, act_s, radius, settings, modes)
         accepted, alpha = _line_search(prob, lin, sol, settings)
         if accepted is None:
             alpha = 0.0
@@ -621,6 +704,7 @@ def run_convex(prob: Problem, family: DesignFamily, start: tuple[np.ndarray, np.
             lead = np.abs(d).max()
             n, d = n / lead, d / lead
             lin = linearize(prob, n, d)
+            modes = None
             radius = (min(2 * radius, settings.max_trust_radius) if alpha == 1.0
                       else max(radius * alpha, settings.min_trust_radius))
         run.steps.append(StepRecord(kind, lin.J, solve_s, rounds, int(active[kind].size),
