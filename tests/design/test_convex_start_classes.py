@@ -9,6 +9,7 @@ import pytest
 from synth.design.convex import optimize as convex_optimize
 from synth.design.convex.families import NOTCH_SHAPES, pr_family
 from synth.design.convex.iterative import ConvexRun, ConvexSettings
+from synth.design.epigraph import OPTIMISER_SLACK
 
 
 def _fake_run(J_screen: float, J_final: float):
@@ -80,7 +81,7 @@ SQP_SC5_V3 = 37.269134
 def test_cold_convex_sc5_is_not_worse_than_sqp_on_the_shipped_plant():
     """Cold starts, no SQP: 38.26 (the damper-like basin) before the notch shape and the
     class continuation; 37.29 with them (the run stalled at a mode on clause (a)'s
-    line); 37.2686 with the mode rows, below SQP's 37.2691."""
+    line); 37.2688 with the mode rows (which keep SQP's 1e-5 slack), below SQP's 37.2691."""
     from synth.design.convex import optimize_convex
     grid, fr = _shipped()
     result = optimize_convex("SC-5", grid, fr, sqp=None)
@@ -128,9 +129,9 @@ def test_mode_rows_hold_the_mode_on_the_line_and_predict_its_motion():
     for _ in range(3):
         step = 1e-4 * rng.standard_normal(6) * np.r_[lin.n, lin.d]
         n1, d1 = lin.n + step[:3], lin.d + step[3:]
-        # row − ε = κ·(Re(ψ(λ_k; x)/ψ') − (Re λ_k + σ)) and δλ = −ψ(λ_k; x)/ψ'
+        # row − ε = κ·(Re(ψ(λ_k; x)/ψ') − (Re λ_k + σ + slack)) and δλ = −ψ(λ_k; x)/ψ'
         row = rows.bn[0] @ n1 + rows.bd[0] @ d1 + rows.cs[0] - settings.stability_margin
-        predicted = -row / rows.kappa[0] - (lam.real + 1e-3)
+        predicted = -row / rows.kappa[0] - (lam.real + 1e-3 + OPTIMISER_SLACK)
         ev1 = closed_loop_eigenvalues(design, _unscale(n1, prob.omega_s),
                                       _unscale(d1, prob.omega_s))[i]
         moved = ev1[np.argmin(np.abs(ev1 - lam))].real - lam.real

@@ -22,6 +22,7 @@ from synth.design.convex.families import DesignFamily
 from synth.design.convex.sos import even_part_matrix, nonnegative_polynomial_constraints
 from synth.design.convex.starts import StabilityScreen
 from synth.design.criteria import stability
+from synth.design.epigraph import OPTIMISER_SLACK
 from synth.design.problem import DesignProblem, as_problem
 from synth.design.stability_rule import DEFAULT_RULE, StabilityRule
 from synth.errors import InfeasibleError, ParameterError
@@ -482,7 +483,8 @@ MODE_BAND = 0.05
 @dataclass(frozen=True)
 class ModeRows:
     """Linearised clause-(a) rows for single modes: ``bn·n + bd·d + cs ≥ ε`` is
-    κ·(Re(ψ(λ_k; n, d)/ψ_k'(λ_k)) − (Re λ_k + σ)) ≥ 0, i.e. Re λ ≤ −σ to first order
+    κ·(Re(ψ(λ_k; n, d)/ψ_k'(λ_k)) − (Re λ_k + σ + s)) ≥ 0, i.e. Re λ ≤ −σ − s to first
+    order, s = :data:`~synth.design.epigraph.OPTIMISER_SLACK`
     (δλ = −ψ(λ_k)/ψ'(λ_k)); κ > 0 scales each row to O(1) over the iterate."""
 
     bn: np.ndarray
@@ -537,7 +539,9 @@ def mode_rows(prob: Problem, lin: Linearization, settings: ConvexSettings) -> Mo
     u = 1.0 / dpsi
     bn = (u[:, None] * H[:, 0, None] * V[:, 0]).real
     bd = (u[:, None] * V[:, 0]).real
-    target = lam.real + sigma                                          # ≤ 0
+    # Re λ ≤ −σ − OPTIMISER_SLACK, as SQP asks: a run then ends with a margin an
+    # independent eigensolver also sees (without it the ends sat 5e-12 inside the line)
+    target = lam.real + sigma + OPTIMISER_SLACK
     scale = np.abs(lin.n).max() * np.abs(bn).max(axis=1) + np.abs(lin.d).max() * \
         np.abs(bd).max(axis=1)
     kappa = 1.0 / np.maximum(scale, 1e-300)
