@@ -342,10 +342,18 @@ def stability(plant, num: np.ndarray, den: np.ndarray,
     StabilityVerdict
         Admissible or not, the binding clause, trim, eigenvalue and margin.
     """
+    return stability_with_eigenvalues(plant, num, den, rule)[0]
+
+
+def stability_with_eigenvalues(plant, num: np.ndarray, den: np.ndarray,
+                               rule: StabilityRule | None = None
+                               ) -> tuple[StabilityVerdict, np.ndarray]:
+    """:func:`stability`'s verdict and the closed-loop eigenvalues it judged (n_models,
+    n_modes; 1/s and rad/s), for callers that use both (the convex method's mode rows)."""
     problem = as_problem(plant, rule=rule)
     ev = confirm_slow_violations(problem, num, den, closed_loop_eigenvalues(problem, num, den),
                                  problem.slow_bound, problem.rule)
-    return judge(ev, problem, problem.slow_bound, problem.rule)
+    return judge(ev, problem, problem.slow_bound, problem.rule), ev
 
 
 def jt(plant, num: np.ndarray, den: np.ndarray,

@@ -41,9 +41,12 @@ __all__ = ["OrderCurve", "order_best", "order_bound", "order_chain", "pad_with_f
 #: :class:`~synth.design.convex.ConvexSettings` ``pr_balance``): with both, the chain on
 #: the shipped plant ends lower at degrees 3 … 6 but costs about twice the time, beyond
 #: the 60 s target of degree 6 (benchmarks/bench_convex.py); the curve (``--curve``) uses
-#: both.
+#: both.  At most 30 steps per run: since the convex steps hold the modes next to clause
+#: (a)'s line (``iterative.mode_rows``) the runs no longer stall early, and the degree-6
+#: chain on the shipped plant went from J_f 34.18 in 26 s to 28.97 in 66 s with 80 steps;
+#: 30 steps give 30.04 in 47 s (40: 29.97 in 58 s).
 DIRECT = {"sqp": None, "network_optima": (), "restarts": 1, "keep": 1,
-          "pr_balance": "unit", "extra_classes": False}
+          "pr_balance": "unit", "extra_classes": False, "max_steps": 30}
 
 
 @dataclass(frozen=True)
@@ -87,7 +90,7 @@ def order_bound(grid: ModelGrid, fr: FrequencyResponseSet, orders: Iterable[int]
                 starts: Sequence[Any] = (), saturation_tol: float = 1e-3,
                 sqp: Any = "auto", network_optima: Sequence[str] = ("SC-2", "SC-3", "SC-4"),
                 seed: int = 0, keep: int = 4, pr_balance: str | None = None,
-                extra_classes: bool = True) -> OrderCurve:
+                extra_classes: bool = True, max_steps: int | None = None) -> OrderCurve:
     """Best J_f over PR admittances of degree ≤ n for every n in ``orders`` (ascending).
 
     Lower orders needed for the continuation are computed too (from degree 0, the best
@@ -106,6 +109,7 @@ def order_bound(grid: ModelGrid, fr: FrequencyResponseSet, orders: Iterable[int]
     small networks with their boundary structures, random PR starts), of which the
     ``keep`` best after screening run to convergence besides the forced ones.
     ``pr_balance``: if given, replaces ``settings.pr_balance`` (:data:`DIRECT`: "unit").
+    ``max_steps``: if given, replaces ``settings.max_steps`` (:data:`DIRECT`: 30).
     ``extra_classes``: the extra notch/random start slots of
     :func:`~synth.design.convex.optimize.generated_starts` at degrees 1 and 2 (above, degree
     n − 1's optimum carries its basin).
@@ -145,6 +149,8 @@ def order_bound(grid: ModelGrid, fr: FrequencyResponseSet, orders: Iterable[int]
         Overrides ``settings.pr_balance``.
     extra_classes : bool, optional
         The extra notch/random start slots at degrees 1 and 2.
+    max_steps : int, optional
+        Most steps of one run (replaces ``settings.max_steps``).
 
     Returns
     -------
@@ -157,6 +163,8 @@ def order_bound(grid: ModelGrid, fr: FrequencyResponseSet, orders: Iterable[int]
     settings = replace(settings, keep=max(settings.keep, keep))
     if pr_balance is not None:
         settings = replace(settings, pr_balance=pr_balance)
+    if max_steps is not None:
+        settings = replace(settings, max_steps=int(max_steps))
     wanted = sorted(set(int(n) for n in orders))
     if not wanted or wanted[0] < 1:
         raise InfeasibleError("orders must be positive integers")

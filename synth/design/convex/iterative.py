@@ -18,10 +18,11 @@ from typing import Any
 import cvxpy as cp
 import numpy as np
 
+from synth.design.closed_loop import closed_loop_eigenvalues
 from synth.design.convex.families import DesignFamily
 from synth.design.convex.sos import even_part_matrix, nonnegative_polynomial_constraints
 from synth.design.convex.starts import StabilityScreen
-from synth.design.criteria import stability
+from synth.design.criteria import stability, stability_with_eigenvalues
 from synth.design.epigraph import OPTIMISER_SLACK
 from synth.design.problem import DesignProblem, as_problem
 from synth.design.stability_rule import DEFAULT_RULE, StabilityRule
@@ -286,6 +287,19 @@ def _unscale(p: np.ndarray, omega_s: float) -> np.ndarray:
     return p / omega_s ** np.arange(p.size - 1, -1, -1)
 
 
+def physical(n: np.ndarray, d: np.ndarray, omega_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """The physical (num, den) of scaled coefficients: unscaled, round-off negatives
+    clipped, den monic when its leading coefficient is non-zero.  The one conversion used
+    both for the exact check of an iterate and for a run's result, so the result is bit
+    for bit the design that was checked: high-degree optima can be so ill-conditioned
+    that the rounding of a rescaling moves a mode by 5e-5 1/s (degree 6 on plant v3),
+    five times the optimisers' slack."""
+    num, den = np.maximum(_unscale(n, omega_s), 0.0), np.maximum(_unscale(d, omega_s), 0.0)
+    if den[0] > 0:
+        num, den = num / den[0], den / den[0]
+    return num, den
+
+
 # ---------------------------------------------------------------------------- linearisation
 @dataclass(frozen=True)
 class Linearization:
@@ -474,10 +488,11 @@ def _fill(param: cp.Parameter, rows: np.ndarray, pad: float = 0.0) -> None:
 # ---------------------------------------------------------------------------- mode rows
 #: Most rows for modes next to clause (a)'s line per step (worst first).
 MODE_ROWS = 24
-#: A mode gets a row when Re λ + σ ≥ −MODE_BAND·|Im λ| (1/s): within a few sample
+#: A mode gets a row when Re λ + σ ≥ −MODE_BAND·|Im λ| (1/s): within 1.5 sample
 #: spacings of the line (the axis samples are 2 % apart in ω), where a zero can cross
-#: the line between two samples without any sampled row noticing.
-MODE_BAND = 0.05
+#: the line between two samples without any sampled row noticing (0.05 gave the same
+#: J_f on the shipped plant with twice the rows).
+MODE_BAND = 0.03
 
 
 @dataclass(frozen=True)
@@ -517,10 +532,11 @@ def mode_rows(prob: Problem, lin: Linearization, settings: ConvexSettings) -> Mo
     design = prob.design
     if design is None:
         return ModeRows.empty(m)
-    from synth.design.closed_loop import closed_loop_eigenvalues
     sigma = prob.rule.sigma
-    num, den = _unscale(lin.n, prob.omega_s), _unscale(lin.d, prob.omega_s)
-    ev = closed_loop_eigenvalues(design, num, den)
+    num, den = physical(lin.n, lin.d, prob.omega_s)
+    ev = prob.screen.recall(num, den) if prob.screen is not None else None
+    if ev is None:                       # a start, or a point checked on another grid
+        ev = closed_loop_eigenvalues(design, num, den)
     gap = ev.real + sigma
     near = (np.abs(ev.imag) > prob.rule.cutoff) & (ev.imag > 0) & (gap <= 0) & \
         (gap >= -MODE_BAND * np.abs(ev.imag))
@@ -721,9 +737,7 @@ def run_convex(prob: Problem, family: DesignFamily, start: tuple[np.ndarray, np.
         if time.perf_counter() - t_start > settings.time_limit:
             reason = f"time_limit={settings.time_limit} s reached"
             break
-    num, den = _unscale(n, prob.omega_s), _unscale(d, prob.omega_s)
-    if den[0] > 0:
-        num, den = num / den[0], den / den[0]
+    num, den = physical(n, d, prob.omega_s)
     run.num, run.den, run.J = num, den, lin.J
     run.time_s, run.stop_reason = time.perf_counter() - t_start, reason
     return run
@@ -761,6 +775,8 @@ def _line_search(prob: Problem, lin: Linearization, sol: tuple | None,
         # round-off negatives are clipped as _admissible clips them: the accepted point
         # is exactly the one whose PR test and eigenvalues were checked
         n, d = np.maximum(n, 0.0), np.maximum(d, 0.0)
+        lead = np.abs(d).max()          # the iterate's normalisation, before the check
+        n, d = n / lead, d / lead
         if float(prob.ratios(n, d).max()) <= lin.J * (1 + 1e-12) and \
                 _admissible(prob, n, d)[0]:
             return (n, d), alpha
@@ -776,10 +792,9 @@ def _admissible(prob: Problem, n: np.ndarray, d: np.ndarray) -> tuple[bool, str]
     verdict alone admits a design; a trim that fails the whole-grid check becomes a
     sentinel, so later unstable trial points are rejected at the small cost.
     """
-    num, den = _unscale(n, prob.omega_s), _unscale(d, prob.omega_s)
     if np.any(n < -1e-12 * np.abs(n).max()) or np.any(d < -1e-12 * np.abs(d).max()):
         return False, "negative coefficient"
-    num, den = np.maximum(num, 0.0), np.maximum(den, 0.0)
+    num, den = physical(n, d, prob.omega_s)
     pr = is_positive_real(num, den)
     if not pr.positive_real:
         return False, f"not positive-real ({pr.reason})"
@@ -789,10 +804,11 @@ def _admissible(prob: Problem, n: np.ndarray, d: np.ndarray) -> tuple[bool, str]
         screen.pre += 1
         st = stability(screen.small, num, den)
     if st is None or st.stable:
-        st = stability(screen.problem if screen is not None else prob.design, num, den,
-                       prob.rule)
+        st, ev = stability_with_eigenvalues(
+            screen.problem if screen is not None else prob.design, num, den, prob.rule)
         if screen is not None:
             screen.full += 1
+            screen.remember(num, den, ev)              # the accepted point's: mode rows
             if not st.stable:
                 screen.add(st.model_index)
     if not st.stable:

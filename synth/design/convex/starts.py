@@ -218,6 +218,23 @@ class StabilityScreen:
         self.index = idx.astype(int)
         self.small = self.problem.subset(self.index) if idx.size < len(grid) else None
         self.full = self.pre = 0
+        self._last: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+
+    def remember(self, num: np.ndarray, den: np.ndarray, eigenvalues: np.ndarray) -> None:
+        """Keep the whole grid's eigenvalues of the last design checked on it."""
+        self._last = (_monic(num, den), _monic(den, den), eigenvalues)
+
+    def recall(self, num: np.ndarray, den: np.ndarray) -> np.ndarray | None:
+        """The remembered eigenvalues if Y = num/den is that design (to 1e-12 relative:
+        the convex method rescales its iterate after the check), else None."""
+        if self._last is None:
+            return None
+        n0, d0, ev = self._last
+        n1, d1 = _monic(num, den), _monic(den, den)
+        if n1.shape == n0.shape and d1.shape == d0.shape and \
+                np.allclose(n1, n0, rtol=1e-12, atol=0) and np.allclose(d1, d0, rtol=1e-12, atol=0):
+            return ev
+        return None
 
     @property
     def size(self) -> int:
@@ -242,6 +259,12 @@ class StabilityScreen:
                 return False
         self.full += 1
         return stability(self.problem, num, den).stable
+
+
+def _monic(p: np.ndarray, den: np.ndarray) -> np.ndarray:
+    """p divided by den's leading non-zero coefficient (Y = N/D up to a common factor)."""
+    lead = den[np.flatnonzero(den)[0]] if np.any(den) else 1.0
+    return np.asarray(p, float) / lead
 
 
 def pick_starts(design: DesignProblem, candidates: Sequence[Start], count: int,
