@@ -229,3 +229,28 @@ def test_a_run_failing_verification_gives_way_to_the_next(grid, fr, monkeypatch)
     assert len(calls) == 2 and calls[0] <= calls[1] and res.J == pytest.approx(calls[1])
     assert "failed verification" in res.detail["verification_failures"][0]
     _check_design(res, grid, fr)
+
+
+def test_a_run_returns_the_bits_its_last_check_accepted(grid, fr, damper, monkeypatch):
+    """The design a run returns is, bit for bit, the last one the exact check admitted.
+    Before, the check saw the iterate before its normalisation and the result after it
+    (and after dividing by den[0]); on a degree-6 optimum of the shipped plant that
+    rounding moved a mode by 5e-5 1/s and the verified result failed the rule."""
+    from synth.design.convex import iterative
+    from synth.design.convex.starts import as_admittance
+    accepted = []
+    real = iterative._admissible
+
+    def recording(prob, n, d):
+        ok, why = real(prob, n, d)
+        if ok:
+            accepted.append(iterative.physical(n, d, prob.omega_s))
+        return ok, why
+
+    monkeypatch.setattr(iterative, "_admissible", recording)
+    family = pr_family(2)
+    prob = problem_for(DesignProblem(grid, fr), family)
+    run = run_convex(prob, family, as_admittance(([damper[0]], [1.0])), FAST)
+    assert len(run.steps) >= 2 and run.J < run.J_start
+    num, den = accepted[-1]
+    assert np.array_equal(run.num, num) and np.array_equal(run.den, den)
