@@ -22,6 +22,7 @@ from synth.design.stability_rule import StabilityRule
 from synth.errors import ParameterError
 from synth.networks import Network, parse
 from synth.networks.compiled import CompiledAdmittance
+from synth.poly import normalize
 from synth.pr import is_positive_real
 
 __all__ = ["Start", "StabilityScreen", "SMALL_NETWORKS", "CORNERS", "SIZES", "network_starts", "random_pr_starts", "embed",
@@ -222,7 +223,7 @@ class StabilityScreen:
 
     def remember(self, num: np.ndarray, den: np.ndarray, eigenvalues: np.ndarray) -> None:
         """Keep the whole grid's eigenvalues of the last design checked on it."""
-        self._last = (_monic(num, den), _monic(den, den), eigenvalues)
+        self._last = (*normalize(num, den), eigenvalues)
 
     def recall(self, num: np.ndarray, den: np.ndarray) -> np.ndarray | None:
         """The remembered eigenvalues if Y = num/den is that design (to 1e-12 relative:
@@ -230,7 +231,7 @@ class StabilityScreen:
         if self._last is None:
             return None
         n0, d0, ev = self._last
-        n1, d1 = _monic(num, den), _monic(den, den)
+        n1, d1 = normalize(num, den)
         if n1.shape == n0.shape and d1.shape == d0.shape and \
                 np.allclose(n1, n0, rtol=1e-12, atol=0) and np.allclose(d1, d0, rtol=1e-12, atol=0):
             return ev
@@ -259,12 +260,6 @@ class StabilityScreen:
                 return False
         self.full += 1
         return stability(self.problem, num, den).stable
-
-
-def _monic(p: np.ndarray, den: np.ndarray) -> np.ndarray:
-    """p divided by den's leading non-zero coefficient (Y = N/D up to a common factor)."""
-    lead = den[np.flatnonzero(den)[0]] if np.any(den) else 1.0
-    return np.asarray(p, float) / lead
 
 
 def pick_starts(design: DesignProblem, candidates: Sequence[Start], count: int,
